@@ -9,6 +9,8 @@
 
 use std::f64::consts::PI;
 
+use num_complex::Complex64;
+
 use crate::airfoil::{AirfoilModel, Coefficients};
 
 /// Prandtl's tip and root loss factor F = F_tip F_root (Glauert's form as in
@@ -118,6 +120,365 @@ pub fn section(
         thrust: lift * cp - drag * sp,
         in_plane: lift * sp + drag * cp,
     }
+}
+
+/// The steady state of a blade section that the dynamic loads are taken
+/// about (the steady aeroelastic solution at that radius).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionReference {
+    /// Radius r, m.
+    pub r: f64,
+    /// Chord c, m.
+    pub chord: f64,
+    /// Built-in pitch θ (twist + collective), rad.
+    pub pitch: f64,
+    /// Shear-centre position a (Theodorsen, semichords aft of mid-chord).
+    pub shear_center: f64,
+    /// Prandtl's loss factor F on the lift, frozen at its steady value.
+    pub loss: f64,
+    /// Steady elastic twist θ_x0, rad.
+    pub twist: f64,
+    /// Steady flap slope β₀ (precone + ∂u_z/∂x), rad.
+    pub flap_slope: f64,
+    /// Steady tangential speed U_T0 = Ωr, m/s.
+    pub u_t: f64,
+    /// Steady perpendicular speed U_P0 = v∞ sin α_H + λ₀ΩR, m/s.
+    pub u_p: f64,
+    /// Steady resultant speed w₀, m/s.
+    pub w: f64,
+    /// Steady inflow angle Φ₀, rad.
+    pub phi: f64,
+    /// Steady angle of attack the polar is read at, θ + θ_x0 − Φ₀, rad.
+    pub alpha: f64,
+    /// Reynolds number w₀ c / ν.
+    pub reynolds: f64,
+    /// Mach number w₀ / a.
+    pub mach: f64,
+    /// Steady lift coefficient c_l0.
+    pub cl: f64,
+    /// Linearised lift-curve slope c_lα,lin (13): the secant of the polar
+    /// over α₀ ± 1°, 1/rad (the local derivative of tabulated polars wiggles).
+    pub cl_alpha: f64,
+    /// Whether α₀ lies outside the tabulated polar.
+    pub post_stall: bool,
+}
+
+/// Half-width of the secant that defines the linearised lift-curve slope, rad.
+pub const LIFT_SLOPE_STEP: f64 = 1.0 * PI / 180.0;
+
+impl SectionReference {
+    /// The steady section state at radius `r` (m) with chord `chord` (m),
+    /// pitch θ (rad), shear centre `a`, steady elastic twist and flap slope
+    /// (rad), in the steady air speeds (U_T0, U_P0) (m/s), of a rotor with
+    /// (`blades`, hub radius, tip radius).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        airfoil: &AirfoilModel,
+        air: &Air,
+        r: f64,
+        chord: f64,
+        pitch: f64,
+        shear_center: f64,
+        twist: f64,
+        flap_slope: f64,
+        u_t: f64,
+        u_p: f64,
+        rotor: (usize, f64, f64),
+    ) -> SectionReference {
+        let f = section(airfoil, air, u_t, u_p, pitch + twist, chord, r, rotor, true);
+        let h = LIFT_SLOPE_STEP;
+        let cl_at = |a: f64| airfoil.coefficients(a, f.reynolds, f.mach).cl;
+        let cl_alpha = (cl_at(f.alpha + h) - cl_at(f.alpha - h)) / (2.0 * h);
+        SectionReference {
+            r,
+            chord,
+            pitch,
+            shear_center,
+            loss: f.loss,
+            twist,
+            flap_slope,
+            u_t,
+            u_p,
+            w: f.w,
+            phi: f.phi,
+            alpha: f.alpha,
+            reynolds: f.reynolds,
+            mach: f.mach,
+            cl: f.coefficients.cl,
+            cl_alpha,
+            post_stall: f.coefficients.post_stall,
+        }
+    }
+
+    /// Distance of the quarter chord ahead of the shear centre,
+    /// e = (c/2)(a + ½), m.
+    pub fn lift_arm(&self) -> f64 {
+        0.5 * self.chord * (self.shear_center + 0.5)
+    }
+
+    /// Lever of the pitch rate in the 3/4-chord angle of attack (18),
+    /// (c/2)(½ − a), m.
+    pub fn pitch_rate_arm(&self) -> f64 {
+        0.5 * self.chord * (0.5 - self.shear_center)
+    }
+}
+
+/// The structural state of a section (DESIGN.md §3.5a): blade-frame
+/// velocities of the shear centre, elastic twist and its rate, flap slope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionMotion {
+    /// Lead-lag velocity u̇_y (towards the leading edge), m/s.
+    pub u_y_dot: f64,
+    /// Flap velocity u̇_z (thrust direction), m/s.
+    pub u_z_dot: f64,
+    /// Elastic twist θ_x (nose up), rad.
+    pub twist: f64,
+    /// Twist rate θ̇_x, rad/s.
+    pub twist_rate: f64,
+    /// Flap slope β (precone + ∂u_z/∂x), rad.
+    pub flap_slope: f64,
+}
+
+impl SectionMotion {
+    /// The section at rest in its steady state.
+    pub fn steady(reference: &SectionReference) -> SectionMotion {
+        SectionMotion {
+            u_y_dot: 0.0,
+            u_z_dot: 0.0,
+            twist: reference.twist,
+            twist_rate: 0.0,
+            flap_slope: reference.flap_slope,
+        }
+    }
+}
+
+/// Which approximations the quasi-steady section model makes. The paper's
+/// linearisation (13)–(42) is the Jacobian of the model with all of them
+/// ([`Approximations::PAPER`]); the transient reference runs it without
+/// ([`Approximations::NONE`]) or with them (`--aero linear`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Approximations {
+    /// Linear lift curve c_l = c_l0 + c_lα,lin (α − α₀), lift only: no drag
+    /// and no c_m (the moment keeps the pitch-rate term of (37) and the lift's
+    /// moment e L about the shear centre).
+    pub linear_lift: bool,
+    /// The air speed varies only with the tangential velocity (31):
+    /// w = w₀ + (U_T − U_T0).
+    pub tangential_speed: bool,
+    /// The flap slope stays at its steady value β₀ (β_dyn neglected, (21)).
+    pub steady_flap_slope: bool,
+    /// The loads keep the steady inflow direction Φ₀ (42).
+    pub steady_load_direction: bool,
+}
+
+impl Approximations {
+    /// The full nonlinear quasi-steady model with the polars.
+    pub const NONE: Approximations = Approximations {
+        linear_lift: false,
+        tangential_speed: false,
+        steady_flap_slope: false,
+        steady_load_direction: false,
+    };
+    /// The paper's approximations (13)–(42).
+    pub const PAPER: Approximations = Approximations {
+        linear_lift: true,
+        tangential_speed: true,
+        steady_flap_slope: true,
+        steady_load_direction: true,
+    };
+}
+
+/// Loads per length at the shear centre of a section, blade frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionLoads {
+    /// Radial force p_x, N/m.
+    pub p_x: f64,
+    /// Lead-lag force p_y, N/m (towards the leading edge).
+    pub p_y: f64,
+    /// Flap force p_z, N/m (thrust direction).
+    pub p_z: f64,
+    /// Moment about the blade axis at the shear centre m_x, N m/m (nose up).
+    pub m_x: f64,
+    /// Angle of attack the polar is read at (with the 3/4-chord term), rad.
+    pub alpha: f64,
+    /// Resultant air speed w, m/s.
+    pub w: f64,
+    /// Inflow angle Φ, rad.
+    pub phi: f64,
+    /// α outside the tabulated polar.
+    pub post_stall: bool,
+}
+
+impl SectionLoads {
+    /// (p_x, p_y, p_z, m_x).
+    pub fn vector(&self) -> [f64; 4] {
+        [self.p_x, self.p_y, self.p_z, self.m_x]
+    }
+}
+
+/// The nonlinear quasi-steady section model, the single source of truth of
+/// the dynamic aerodynamics (DESIGN.md §3.5a):
+///
+/// ```text
+/// U_T = u_t + u̇_y,   U_P = u_p + u̇_z + β u_r,   w = √(U_T² + U_P²),   Φ = atan2(U_P, U_T)
+/// α̇ = θ̇_x − Φ̇,      α = θ + θ_x − Φ + (c/2)(½ − a) α̇ / w                     (18), (22)
+/// L = F ½ρw²c c_l(α),  D = ½ρw²c c_d(α),  M_ac = ½ρw²c² c_m(α) − (π/16) ρ w c³ α̇   (37)
+/// p_y = −L sin Φ − D cos Φ,  p_n = L cos Φ − D sin Φ,  p_x = −p_n sin β,  p_z = p_n cos β
+/// m_x = M_ac + e (L cos α + D sin α),   e = (c/2)(a + ½)
+/// ```
+///
+/// with the polar read at the instantaneous (α, Re, M), Prandtl's factor F
+/// frozen at the reference, and the simplifications of `approx`.
+pub fn quasi_steady(
+    airfoil: &AirfoilModel,
+    air: &Air,
+    reference: &SectionReference,
+    inflow: &crate::inflow::SectionInflow,
+    motion: &SectionMotion,
+    approx: Approximations,
+) -> SectionLoads {
+    let x = reference;
+    let beta = if approx.steady_flap_slope {
+        x.flap_slope
+    } else {
+        motion.flap_slope
+    };
+    let u_t = inflow.u_t + motion.u_y_dot;
+    let u_p = inflow.u_p + motion.u_z_dot + beta * inflow.u_r;
+    let phi = u_p.atan2(u_t);
+    let w = if approx.tangential_speed {
+        x.w + (u_t - x.u_t)
+    } else {
+        u_t.hypot(u_p)
+    };
+    let alpha_dot = motion.twist_rate - inflow.phi_dot;
+    let alpha = x.pitch + motion.twist - phi + x.pitch_rate_arm() * alpha_dot / w;
+    let q = 0.5 * air.rho * w * w * x.chord;
+    let (cl, cd, cm, post_stall) = if approx.linear_lift {
+        (x.cl + x.cl_alpha * (alpha - x.alpha), 0.0, 0.0, false)
+    } else {
+        let c = airfoil.coefficients(
+            alpha,
+            w * x.chord / air.kinematic_viscosity,
+            w / air.speed_of_sound,
+        );
+        (c.cl, c.cd, c.cm, c.post_stall)
+    };
+    let lift = x.loss * q * cl;
+    let drag = q * cd;
+    let m_ac = q * x.chord * cm - PI / 16.0 * air.rho * w * x.chord.powi(3) * alpha_dot;
+    let m_x = if approx.linear_lift {
+        m_ac + x.lift_arm() * lift
+    } else {
+        m_ac + x.lift_arm() * (lift * alpha.cos() + drag * alpha.sin())
+    };
+    let direction = if approx.steady_load_direction {
+        x.phi
+    } else {
+        phi
+    };
+    let (s, c) = direction.sin_cos();
+    let p_n = lift * c - drag * s;
+    SectionLoads {
+        p_x: -p_n * beta.sin(),
+        p_y: -lift * s - drag * c,
+        p_z: p_n * beta.cos(),
+        m_x,
+        alpha,
+        w,
+        phi,
+        post_stall,
+    }
+}
+
+/// The paper's linearisation of one section (13)–(42), with the torsional
+/// moment of the lift about the shear centre added (DESIGN.md §3.4): the
+/// loads per length (p_x, p_y, p_z, m_x) change with the elastic twist and
+/// the structural velocities as
+/// Δp = `twist` Δθ_x + `rates`[0] u̇_y + `rates`[1] u̇_z + `rates`[2] θ̇_x,
+/// so that K_AE = −∂F/∂u and C_AE = −∂F/∂u̇ after the load transfer (43).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionDerivatives {
+    /// ∂p/∂θ_x: N/m per rad (forces), N m/m per rad (moment).
+    pub twist: [f64; 4],
+    /// ∂p/∂u̇_y, ∂p/∂u̇_z (per m/s) and ∂p/∂θ̇_x (per rad/s).
+    pub rates: [[f64; 4]; 3],
+}
+
+/// The lift per length ΔL as the steady load direction distributes it:
+/// (p_x, p_y, p_z, m_x) per unit lift, with the moment arm e (42).
+fn lift_direction(x: &SectionReference) -> [f64; 4] {
+    let (s, c) = x.phi.sin_cos();
+    let (sb, cb) = x.flap_slope.sin_cos();
+    [-c * sb, -s, c * cb, x.lift_arm()]
+}
+
+/// The analytic derivatives of the section model under
+/// [`Approximations::PAPER`] at its reference (appendix 7.2, corrected):
+/// with q₀ = F ½ρw₀²c, ∂L/∂w = F ρ w₀ c c_l0, ∂L/∂α = q₀ c_lα,
+///
+/// ```text
+/// ∂L/∂θ_x = q₀ c_lα
+/// ∂L/∂u̇_y = F ρ w₀ c c_l0 + q₀ c_lα sin Φ₀ / w₀        (2 c_l0 + c_lα sin Φ₀ of N23)
+/// ∂L/∂u̇_z = −q₀ c_lα cos Φ₀ / w₀                       (N24)
+/// ∂L/∂θ̇_x = q₀ c_lα (c/2)(½ − a) / w₀                  (N25)
+/// ∂m_x/∂θ̇_x = −(π/16) ρ w₀ c³ + e ∂L/∂θ̇_x             (N29, (37))
+/// ```
+///
+/// and every ∂m_x also carries e ∂L (the lift's moment about the shear centre).
+pub fn paper_derivatives(x: &SectionReference, rho: f64) -> SectionDerivatives {
+    let q0 = x.loss * 0.5 * rho * x.w * x.w * x.chord;
+    let dl_dw = x.loss * rho * x.w * x.chord * x.cl;
+    let dl_da = q0 * x.cl_alpha;
+    let (s, c) = x.phi.sin_cos();
+    let dir = lift_direction(x);
+    let scale = |dl: f64| -> [f64; 4] { std::array::from_fn(|k| dir[k] * dl) };
+    let mut theta_rate = scale(dl_da * x.pitch_rate_arm() / x.w);
+    theta_rate[3] -= PI / 16.0 * rho * x.w * x.chord.powi(3);
+    SectionDerivatives {
+        twist: scale(dl_da),
+        rates: [
+            scale(dl_dw + dl_da * s / x.w),
+            scale(-dl_da * c / x.w),
+            theta_rate,
+        ],
+    }
+}
+
+/// The external dynamic loads (41) of one section at harmonic i under the
+/// paper's approximations, the complex amplitude of (p_x, p_y, p_z, m_x):
+/// from the wind-speed variation Δŵ₁ = −j v∞ cos α_H (31)–(33) (1P only), the
+/// wind angle harmonic Φ̂_i (30) with its rate j i Ω Φ̂_i, and the coning term
+/// β₀ v∞ cos α_H cos Ψ in U_P (1P only):
+///
+/// ```text
+/// Δα̂_i = −Φ̂_i − (c/2)(½ − a) j i Ω Φ̂_i / w₀ − δ_i1 cos Φ₀ β₀ v∞ cos α_H / w₀
+/// ΔL̂_i = F ρ w₀ c c_l0 Δŵ_i + q₀ c_lα Δα̂_i,      Δm̂_x = e ΔL̂_i + (π/16) ρ w₀ c³ j i Ω Φ̂_i
+/// ```
+///
+/// (the printed (36) and (41) have +Φ where (17) gives −ΔΦ: DESIGN.md §3.5).
+pub fn paper_excitation(
+    x: &SectionReference,
+    rho: f64,
+    order: usize,
+    omega: f64,
+    v_plane: f64,
+    phi_hat: Complex64,
+) -> [Complex64; 4] {
+    let j = Complex64::i();
+    let q0 = x.loss * 0.5 * rho * x.w * x.w * x.chord;
+    let rate = j * (order as f64 * omega) * phi_hat;
+    let mut d_alpha = -phi_hat - rate * (x.pitch_rate_arm() / x.w);
+    let mut d_w = Complex64::new(0.0, 0.0);
+    if order == 1 {
+        d_alpha -= x.phi.cos() * x.flap_slope * v_plane / x.w;
+        d_w = -j * v_plane;
+    }
+    let d_lift = d_w * (x.loss * rho * x.w * x.chord * x.cl) + d_alpha * (q0 * x.cl_alpha);
+    let dir = lift_direction(x);
+    let mut out: [Complex64; 4] = std::array::from_fn(|k| d_lift * dir[k]);
+    out[3] += rate * (PI / 16.0 * rho * x.w * x.chord.powi(3));
+    out
 }
 
 #[cfg(test)]

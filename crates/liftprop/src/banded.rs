@@ -72,6 +72,10 @@ impl Scalar for Complex64 {
 }
 
 /// The factorisation failed: an exactly zero (or non-finite) pivot.
+/// Relative pivot tolerance of the LU: the diagonal is kept as pivot while
+/// it is at least this fraction of the column's largest entry.
+pub const PIVOT_THRESHOLD: f64 = 0.1;
+
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("the banded matrix is singular: zero pivot in column {column} of {n}")]
 pub struct SingularMatrix {
@@ -89,6 +93,74 @@ pub struct BandMatrix<T> {
     ku: usize,
     /// Column-major band storage, `ldab = 2 kl + ku + 1` entries per column.
     ab: Vec<T>,
+}
+
+impl BandMatrix<Complex64> {
+    /// Σ c_k A_k of real band matrices with complex factors, all of the same
+    /// band structure.
+    pub fn complex_combination(terms: &[(Complex64, &BandMatrix<f64>)]) -> BandMatrix<Complex64> {
+        let Some((_, first)) = terms.first() else {
+            return BandMatrix::zeros(0, 0, 0);
+        };
+        let mut out = BandMatrix::<Complex64>::zeros(first.n, first.kl, first.ku);
+        for (c, a) in terms {
+            assert!(
+                a.n == first.n && a.kl == first.kl && a.ku == first.ku,
+                "band structures differ"
+            );
+            for (o, &x) in out.ab.iter_mut().zip(&a.ab) {
+                *o += c * x;
+            }
+        }
+        out
+    }
+
+    /// The dynamic stiffness K − ω²M + jωC (9) of real band matrices of the
+    /// same band structure, in one pass (two real multiply-adds per entry).
+    pub fn dynamic(
+        k: &BandMatrix<f64>,
+        c: &BandMatrix<f64>,
+        m: &BandMatrix<f64>,
+        omega: f64,
+    ) -> BandMatrix<Complex64> {
+        assert!(
+            [c, m]
+                .iter()
+                .all(|a| a.n == k.n && a.kl == k.kl && a.ku == k.ku),
+            "band structures differ"
+        );
+        let w2 = omega * omega;
+        let ab =
+            k.ab.iter()
+                .zip(&c.ab)
+                .zip(&m.ab)
+                .map(|((&kk, &cc), &mm)| Complex64::new(kk - w2 * mm, omega * cc))
+                .collect();
+        BandMatrix {
+            n: k.n,
+            kl: k.kl,
+            ku: k.ku,
+            ab,
+        }
+    }
+}
+
+impl BandMatrix<f64> {
+    /// S A S for the diagonal S = diag(`scale`): a symmetric equilibration
+    /// that keeps the band.
+    pub fn scaled(&self, scale: &[f64]) -> BandMatrix<f64> {
+        assert_eq!(scale.len(), self.n, "one scale per row");
+        let mut out = self.clone();
+        let (ldab, kv) = (self.ldab(), self.kl + self.ku);
+        for j in 0..self.n {
+            let lo = j.saturating_sub(self.ku);
+            let hi = (j + self.kl).min(self.n.saturating_sub(1));
+            for i in lo..=hi {
+                out.ab[kv + i - j + j * ldab] *= scale[i] * scale[j];
+            }
+        }
+        out
+    }
 }
 
 impl<T: Scalar> BandMatrix<T> {
@@ -195,7 +267,8 @@ impl<T: Scalar> BandMatrix<T> {
         y
     }
 
-    /// LU factorisation with partial pivoting (row interchanges), LAPACK `gbtf2`.
+    /// LU factorisation with threshold partial pivoting (row interchanges),
+    /// LAPACK `gbtf2` with the pivot rule of [`PIVOT_THRESHOLD`].
     pub fn lu(mut self) -> Result<BandLu<T>, SingularMatrix> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         let ldab = self.ldab();
@@ -203,13 +276,20 @@ impl<T: Scalar> BandMatrix<T> {
         let mut ipiv = vec![0usize; n];
         // Last column touched by the row interchanges so far.
         let mut ju = 0usize;
+        let mut ku_fill = ku.min(n.saturating_sub(1));
         let ab = &mut self.ab;
         let at = |i: usize, j: usize| kv + i - j + j * ldab;
         for j in 0..n {
             let km = kl.min(n - 1 - j);
-            // Pivot: the largest entry of column j on or below the diagonal.
+            // Threshold partial pivoting (as UMFPACK, relative tolerance
+            // PIVOT_THRESHOLD): keep the diagonal unless another entry of the
+            // column is larger by more than 1/threshold, else take the
+            // largest. Row interchanges widen the band of U (fill-in), so
+            // avoiding needless ones saves work; the growth per step stays
+            // bounded by 1 + 1/threshold.
             let mut jp = 0;
-            let mut best = ab[at(j, j)].pivot_size();
+            let diag = ab[at(j, j)].pivot_size();
+            let mut best = diag;
             for t in 1..=km {
                 let s = ab[at(j + t, j)].pivot_size();
                 if s > best {
@@ -217,11 +297,16 @@ impl<T: Scalar> BandMatrix<T> {
                     jp = t;
                 }
             }
+            if jp != 0 && diag >= PIVOT_THRESHOLD * best {
+                jp = 0;
+                best = diag;
+            }
             ipiv[j] = j + jp;
             if best == 0.0 || !best.is_finite() {
                 return Err(SingularMatrix { column: j, n });
             }
             ju = ju.max((j + ku + jp).min(n - 1));
+            ku_fill = ku_fill.max(ju - j);
             if jp != 0 {
                 for c in j..=ju {
                     ab.swap(at(j, c), at(j + jp, c));
@@ -256,6 +341,7 @@ impl<T: Scalar> BandMatrix<T> {
             ku,
             ab: std::mem::take(ab),
             ipiv,
+            ku_fill,
         })
     }
 }
@@ -268,6 +354,9 @@ pub struct BandLu<T> {
     ku: usize,
     ab: Vec<T>,
     ipiv: Vec<usize>,
+    /// Upper bandwidth of U actually reached (ku plus the fill-in of the
+    /// row interchanges, at most kl + ku).
+    ku_fill: usize,
 }
 
 impl<T: Scalar> BandLu<T> {
@@ -302,12 +391,15 @@ impl<T: Scalar> BandLu<T> {
                 }
             }
         }
-        // U: upper triangular with bandwidth kl + ku.
+        // U: upper triangular with the bandwidth the fill-in reached; the
+        // entries of a column above the diagonal are contiguous.
         for j in (0..n).rev() {
             b[j] = b[j] / ab[at(j, j)];
             let bj = b[j];
-            for i in j.saturating_sub(kv)..j {
-                b[i] -= ab[at(i, j)] * bj;
+            let lo = j.saturating_sub(self.ku_fill);
+            let col = &ab[at(lo, j)..at(j, j)];
+            for (bi, &u) in b[lo..j].iter_mut().zip(col) {
+                *bi -= u * bj;
             }
         }
     }

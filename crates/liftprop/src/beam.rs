@@ -183,7 +183,15 @@ struct ElementCache {
     /// element's first node): K_G of N = n0 + n1 s + n2 s² is their
     /// combination, so no integration is needed per state.
     k_geometric: [ElementMatrix; 3],
+    /// Consistent nodal loads (43) of loads varying linearly between the
+    /// element's nodes: columns (p_x, p_y, p_z, m_x) at the first node, then
+    /// at the second; rows the 12 element DOFs (blade frame).
+    load_matrix: LoadMatrix,
 }
+
+/// 12 × 8 map from the loads per length at an element's two nodes,
+/// (p_x, p_y, p_z, m_x) each, to its consistent nodal loads (blade frame).
+pub type LoadMatrix = [[f64; 8]; 12];
 
 /// Why a structural solve failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -779,15 +787,34 @@ impl BeamModel {
                     k_spin: el.to_global_matrix(&ksp),
                     k_propeller: el.to_global_matrix(&kpm),
                     f_centrifugal: el.to_global_vector(&f),
+                    load_matrix: [[0.0; 8]; 12],
                 }
             })
             .collect();
-        BeamModel {
+        let mut model = BeamModel {
             nodes,
             node_s,
             elements,
             cache,
+        };
+        for e in 0..model.elements.len() {
+            let (sa, sb) = (model.node_s[e], model.node_s[e + 1]);
+            let mut w = [[0.0; 8]; 12];
+            for col in 0..8 {
+                let (end, k) = (col / 4, col % 4);
+                // A unit load at one node falling linearly to zero at the other.
+                let f = model.element_distributed_load(e, &|s| {
+                    let t = ((s - sa) / (sb - sa)).clamp(0.0, 1.0);
+                    let shape = if end == 0 { 1.0 - t } else { t };
+                    std::array::from_fn(|c| if c == k { shape } else { 0.0 })
+                });
+                for (row, wr) in w.iter_mut().enumerate() {
+                    wr[col] = f[row];
+                }
+            }
+            model.cache[e].load_matrix = w;
         }
+        model
     }
 
     /// Shear-centre node positions in the blade frame, m; node 0 is the clamped root.
@@ -925,11 +952,86 @@ impl BeamModel {
     /// principal frame, on the free DOFs.
     pub fn distributed_load_vector(&self, p: &[[f64; 4]]) -> Vec<f64> {
         assert_eq!(p.len(), self.nodes.len(), "one load per node, root to tip");
-        self.distributed_load_vector_fn(&|s| {
-            std::array::from_fn(|k| {
-                let v: Vec<f64> = p.iter().map(|q| q[k]).collect();
-                linear_clamped(&self.node_s, &v, s)
+        let mut f = vec![0.0; self.dofs()];
+        for (e, el) in self.elements.iter().enumerate() {
+            let fe = self.element_nodal_loads(e, [p[e], p[e + 1]]);
+            for (a, ia) in Self::element_dofs(el).iter().enumerate() {
+                if let Some(i) = *ia {
+                    f[i] += fe[a];
+                }
+            }
+        }
+        f
+    }
+
+    /// The consistent-load map (43) of element `e` (see [`LoadMatrix`]).
+    pub fn load_matrix(&self, e: usize) -> &LoadMatrix {
+        &self.cache[e].load_matrix
+    }
+
+    /// Element `e`'s consistent nodal loads (blade frame) of loads per length
+    /// varying linearly between its nodes, `p` = (p_x, p_y, p_z, m_x) at the
+    /// first and the second node. Generic over the scalar, so complex
+    /// amplitudes pass through unchanged.
+    pub fn element_nodal_loads<T>(&self, e: usize, p: [[T; 4]; 2]) -> [T; 12]
+    where
+        T: Copy + std::ops::Mul<f64, Output = T> + std::iter::Sum<T>,
+    {
+        let w = &self.cache[e].load_matrix;
+        std::array::from_fn(|row| (0..8).map(|c| p[c / 4][c % 4] * w[row][c]).sum())
+    }
+
+    /// Free-DOF indices of element `e`'s 12 DOFs (`None` at the clamped root).
+    pub fn element_dof_indices(&self, e: usize) -> [Option<usize>; 12] {
+        Self::element_dofs(&self.elements[e])
+    }
+
+    /// Element `e`'s tangent stiffness about the state (`omega`, `axial`),
+    /// K_L + K_SP + K_PM + K_G(N), blade frame.
+    pub fn element_stiffness_about(
+        &self,
+        e: usize,
+        omega: f64,
+        axial: &AxialForce,
+    ) -> ElementMatrix {
+        let c = &self.cache[e];
+        let w2 = omega * omega;
+        let kg = self.element_geometric_stiffness(e, axial);
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                c.k_linear[i][j] + w2 * (c.k_spin[i][j] + c.k_propeller[i][j]) + kg[i][j]
             })
+        })
+    }
+
+    /// Element `e`'s consistent mass matrix, blade frame.
+    pub fn element_mass(&self, e: usize) -> &ElementMatrix {
+        &self.cache[e].mass
+    }
+
+    /// The finite-element displacement field at spanwise coordinate `s` (m):
+    /// (u_x, u_y, u_z, θ_x, θ_y, θ_z) in the blade frame, interpolated with
+    /// the element's own shape functions (appendix 7.1) from the free-DOF
+    /// vector `u`; clamped to the blade's ends.
+    pub fn displacement_at(&self, u: &[f64], s: f64) -> [f64; 6] {
+        let ns = &self.node_s;
+        let last = self.elements.len().saturating_sub(1);
+        let e = ns
+            .windows(2)
+            .position(|w| s <= w[1])
+            .unwrap_or(last)
+            .min(last);
+        let (sa, sb) = (ns[e], ns[e + 1]);
+        let xi = (2.0 * (s - sa) / (sb - sa) - 1.0).clamp(-1.0, 1.0);
+        let el = &self.elements[e];
+        let ql = el.to_local(&self.element_vector(e, u));
+        let (n, _) = el.shape_at(xi);
+        let local: [f64; 6] = std::array::from_fn(|r| (0..12).map(|j| n[r][j] * ql[j]).sum());
+        // Back to the blade frame: both the translation and the rotation triad.
+        let f = &el.frame;
+        std::array::from_fn(|r| {
+            let (blk, i) = (r / 3, r % 3);
+            (0..3).map(|k| f[k][i] * local[3 * blk + k]).sum()
         })
     }
 

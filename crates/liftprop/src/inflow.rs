@@ -134,6 +134,100 @@ impl LinearInflow {
     }
 }
 
+/// The air speeds a rigid blade section meets at radius r and azimuth Ψ
+/// (DESIGN.md §3.5a without the structural motion), m/s, and the rate of its
+/// wind angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionInflow {
+    /// Tangential speed U_T = Ωr + v∞ cos α_H sin Ψ (23), m/s.
+    pub u_t: f64,
+    /// Perpendicular speed U_P = v∞ sin α_H + λ_i(r, Ψ) Ω R (23), (25), m/s.
+    pub u_p: f64,
+    /// Radial (outward) speed of the free stream in the disk plane,
+    /// v∞ cos α_H cos Ψ, m/s: with a flap slope β it adds β u_r to U_P.
+    pub u_r: f64,
+    /// Rate of the wind angle Φ = atan2(U_P, U_T) of the rigid blade, Φ̇ = Ω ∂Φ/∂Ψ, rad/s.
+    pub phi_dot: f64,
+}
+
+/// The inflow of a rotor in forward flight: the free stream and a linear
+/// induced inflow (25), seen by the rotating blade.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorInflow {
+    /// The induced inflow λ_i(r, Ψ).
+    pub induced: LinearInflow,
+    /// Rotor speed Ω, rad/s.
+    pub omega: f64,
+    /// Tip radius R, m.
+    pub radius: f64,
+    /// In-plane free-stream speed v∞ cos α_H, m/s.
+    pub v_plane: f64,
+    /// Axial free-stream speed v∞ sin α_H, m/s (down through the disk).
+    pub v_axial: f64,
+}
+
+impl RotorInflow {
+    /// The inflow of `model` for λ₀ (28) at rotor speed Ω (rad/s), radius R (m),
+    /// flight speed v∞ (m/s) and disk angle α_H (rad).
+    pub fn new(
+        model: InflowModel,
+        lambda0: f64,
+        omega: f64,
+        radius: f64,
+        v_inf: f64,
+        alpha_h: f64,
+    ) -> RotorInflow {
+        let tip = omega * radius;
+        let (v_plane, v_axial) = (v_inf * alpha_h.cos(), v_inf * alpha_h.sin());
+        let (mu, mu_z) = if tip > 0.0 {
+            (v_plane / tip, v_axial / tip)
+        } else {
+            (0.0, 0.0)
+        };
+        RotorInflow {
+            induced: LinearInflow::new(model, lambda0, mu, mu_z),
+            omega,
+            radius,
+            v_plane,
+            v_axial,
+        }
+    }
+
+    /// The inflow at radius `r` (m) and azimuth `psi` (rad).
+    pub fn at(&self, r: f64, psi: f64) -> SectionInflow {
+        let (sp, cp) = psi.sin_cos();
+        self.at_trig(r, sp, cp)
+    }
+
+    /// As [`Self::at`] with sin Ψ and cos Ψ given (for azimuth grids).
+    pub fn at_trig(&self, r: f64, sp: f64, cp: f64) -> SectionInflow {
+        let tip = self.omega * self.radius;
+        let x = r / self.radius;
+        let u_t = self.omega * r + self.v_plane * sp;
+        let l = &self.induced;
+        let u_p = self.v_axial + l.lambda0 * (1.0 + l.kx * x * cp + l.ky * x * sp) * tip;
+        let du_t = self.omega * self.v_plane * cp;
+        let du_p = self.omega * tip * l.lambda0 * x * (-l.kx * sp + l.ky * cp);
+        let q = u_t * u_t + u_p * u_p;
+        SectionInflow {
+            u_t,
+            u_p,
+            u_r: self.v_plane * cp,
+            phi_dot: if q > 0.0 {
+                (u_t * du_p - u_p * du_t) / q
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// The wind angle Φ(r, Ψ) (29) at radius `r` (m), rad.
+    pub fn wind_angle(&self, r: f64, psi: f64) -> f64 {
+        let f = self.at(r, psi);
+        f.u_p.atan2(f.u_t)
+    }
+}
+
 /// The harmonics of a periodic signal sampled at N equally spaced azimuths
 /// Ψ_n = 2πn/N: x(Ψ) = mean + Σ_i Re(x̂_i e^{j i Ψ}), i = 1..n (the complex-
 /// amplitude convention of DESIGN.md §2), by a real FFT (realfft).
@@ -143,6 +237,76 @@ pub struct Harmonics {
     pub mean: f64,
     /// Complex amplitudes x̂_1..x̂_n.
     pub amplitudes: Vec<Complex64>,
+}
+
+impl Harmonics {
+    /// The signal at azimuth `psi` (rad): x̄ + Σ Re(x̂_i e^{j i Ψ}).
+    pub fn at(&self, psi: f64) -> f64 {
+        self.mean
+            + self
+                .amplitudes
+                .iter()
+                .enumerate()
+                .map(|(k, a)| (a * Complex64::from_polar(1.0, (k + 1) as f64 * psi)).re)
+                .sum::<f64>()
+    }
+
+    /// The signal at `points` equally spaced azimuths 2πn/points. One table
+    /// of e^{j2πk/points} serves every harmonic (e^{j i Ψ_n} is entry i·n mod
+    /// points), so no trigonometric function runs per sample.
+    pub fn samples(&self, points: usize) -> Vec<f64> {
+        let table: Vec<Complex64> = (0..points)
+            .map(|k| Complex64::from_polar(1.0, std::f64::consts::TAU * k as f64 / points as f64))
+            .collect();
+        self.samples_with(&table)
+    }
+
+    /// As [`Self::samples`] with a given table of e^{j2πk/points}.
+    pub fn samples_with(&self, table: &[Complex64]) -> Vec<f64> {
+        let points = table.len();
+        let mut out = vec![self.mean; points];
+        for (k, a) in self.amplitudes.iter().enumerate() {
+            let step = (k + 1) % points.max(1);
+            let mut at = 0;
+            for x in out.iter_mut() {
+                let e = table[at];
+                *x += a.re * e.re - a.im * e.im;
+                at += step;
+                if at >= points {
+                    at -= points;
+                }
+            }
+        }
+        out
+    }
+
+    /// The time derivative of the signal at rotor speed Ω (rad/s): harmonics
+    /// j i Ω x̂_i, zero mean.
+    pub fn derivative(&self, omega: f64) -> Harmonics {
+        Harmonics {
+            mean: 0.0,
+            amplitudes: self
+                .amplitudes
+                .iter()
+                .enumerate()
+                .map(|(k, a)| a * Complex64::new(0.0, (k + 1) as f64 * omega))
+                .collect(),
+        }
+    }
+
+    /// Half the peak-to-peak range over a revolution (sampled at 8 points
+    /// per period of the highest harmonic, at least 72): the alternating
+    /// value of a fatigue load.
+    pub fn alternating(&self) -> f64 {
+        let points = (16 * self.amplitudes.len()).max(72);
+        let s = self.samples(points);
+        let (lo, hi) = s
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        if s.is_empty() { 0.0 } else { 0.5 * (hi - lo) }
+    }
 }
 
 /// A reusable real FFT plan for one number of azimuth points.

@@ -130,7 +130,7 @@ pub enum SteadyError {
 }
 
 /// One blade section's geometry: (r, dr, chord, θ, airfoil index).
-type Geometry = (f64, f64, f64, f64, usize);
+pub(crate) type Geometry = (f64, f64, f64, f64, usize);
 
 /// The blade sections of a case.
 fn sections_of(case: &Case) -> Vec<Geometry> {
@@ -143,7 +143,7 @@ fn sections_of(case: &Case) -> Vec<Geometry> {
 }
 
 /// The geometry of a section at radius r (annulus width dr).
-fn section_at(case: &Case, r: f64, dr: f64) -> Geometry {
+pub(crate) fn section_at(case: &Case, r: f64, dr: f64) -> Geometry {
     let b = &case.blade;
     let nearest =
         b.r.iter()
@@ -165,7 +165,7 @@ struct Evaluation {
     torque: f64,
 }
 
-fn air_of(case: &Case) -> Air {
+pub(crate) fn air_of(case: &Case) -> Air {
     let op = &case.operating;
     Air {
         rho: op.rho,
@@ -562,9 +562,16 @@ pub enum ElasticError {
     },
 }
 
+/// The local flap slope β = precone − θ_y (θ_y = −∂u_z/∂x) at spanwise
+/// coordinate s, rad: the coning that tilts the thrust-direction load and,
+/// in forward flight, adds β v∞ cos α_H cos Ψ to U_P (DESIGN.md §3.5a).
+pub fn flap_slope(case: &Case, model: &crate::beam::BeamModel, u: &[f64], s: f64) -> f64 {
+    case.rotor.precone - nodal_at(model, u, 4, s)
+}
+
 /// Linear interpolation of a nodal quantity (index `dof` of each node's six
 /// DOFs; the root node is zero) at spanwise coordinate s.
-fn nodal_at(model: &crate::beam::BeamModel, u: &[f64], dof: usize, s: f64) -> f64 {
+pub fn nodal_at(model: &crate::beam::BeamModel, u: &[f64], dof: usize, s: f64) -> f64 {
     let xs = model.node_s();
     let vals: Vec<f64> = (0..xs.len())
         .map(|n| crate::beam::dof_index(n, dof).map_or(0.0, |i| u[i]))
@@ -590,8 +597,7 @@ fn load_distribution(
     let rot = &case.rotor;
     let b = &case.blade;
     let loads_of = |x: &SectionResult| -> [f64; 4] {
-        // Flap slope β = du_z/ds = −θ_y.
-        let beta = -nodal_at(model, u, 4, x.r);
+        let beta = flap_slope(case, model, u, x.r);
         let a = linear_clamped(&b.r, &b.shear_center, x.r);
         let e = 0.5 * x.chord * (a + 0.5);
         let m_ac = 0.5 * op.rho * x.w * x.w * x.chord * x.chord * x.cm;

@@ -15,6 +15,8 @@
 //! assert_eq!(case.rotor.blades, 2);
 //! ```
 
+use crate::inflow::InflowModel;
+
 mod derived;
 mod document;
 mod error;
@@ -203,6 +205,8 @@ pub struct Analysis {
     pub sections: usize,
     /// Inflow model of the steady state.
     pub steady_inflow: SteadyInflow,
+    /// Linear inflow model of the harmonic stage's wind angle (25)–(29).
+    pub inflow_model: InflowModel,
 }
 
 /// Inflow model of the steady state (4.1).

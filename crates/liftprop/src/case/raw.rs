@@ -189,4 +189,5 @@ pub(crate) struct RawAnalysis {
     pub azimuth_points: Option<i64>,
     pub sections: Option<i64>,
     pub steady_inflow: Option<String>,
+    pub inflow_model: Option<String>,
 }

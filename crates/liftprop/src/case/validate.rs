@@ -12,6 +12,7 @@ use super::{
     Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, Operating, Rotor,
     SteadyInflow, Structure,
 };
+use crate::inflow::InflowModel;
 
 /// What a number must satisfy, with the words used to say so.
 #[derive(Clone, Copy)]
@@ -561,11 +562,28 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
             SteadyInflow::Uniform
         }
     };
+    let inflow_model = match a.inflow_model.as_deref() {
+        None | Some("drees") => InflowModel::Drees,
+        Some("coleman") => InflowModel::Coleman,
+        Some("white-blake") => InflowModel::WhiteBlake,
+        Some("pitt-peters") => InflowModel::PittPeters,
+        Some(other) => {
+            c.problem(
+                "analysis.inflow_model",
+                format!(
+                    "unknown inflow model `{other}`; expected \"drees\" (the paper's (26), the \
+                     default), \"coleman\", \"white-blake\" or \"pitt-peters\""
+                ),
+            );
+            InflowModel::Drees
+        }
+    };
     let analysis = Analysis {
         harmonics,
         azimuth_points,
         sections,
         steady_inflow,
+        inflow_model,
     };
 
     Case {

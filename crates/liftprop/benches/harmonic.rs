@@ -1,0 +1,76 @@
+//! The harmonic response of the example (the paper's method: 50 ms in the
+//! paper), 1..5P, including the Fourier analysis of the inflow and the matrix
+//! assembly, about a given steady aeroelastic state and its modes; and the
+//! damped aeroelastic modes and the complete pipeline.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use liftprop::beam::BeamModel;
+use liftprop::case::Case;
+use liftprop::harmonic::{self, HarmonicOptions};
+use liftprop::{airfoil, modal, steady};
+
+fn bench(c: &mut Criterion) {
+    let case = Case::example(&[]).unwrap();
+    let polars = airfoil::load(&case).unwrap();
+    let model = BeamModel::from_case(&case);
+    let state = steady::elastic(&case, &polars, &model, steady::ElasticOptions::default()).unwrap();
+    let modes = modal::natural_modes_about(&model, state.structure.clone(), 10).unwrap();
+    let options = HarmonicOptions::from_case(&case);
+    c.bench_function("harmonic/response 1..5P, 20 elements, 72 azimuths", |b| {
+        b.iter(|| {
+            harmonic::solve(
+                black_box(&case),
+                &polars,
+                &model,
+                &state,
+                &modes.modes,
+                options,
+            )
+            .unwrap()
+        })
+    });
+    let one = HarmonicOptions {
+        harmonics: 1,
+        ..options
+    };
+    c.bench_function("harmonic/response 1P only", |b| {
+        b.iter(|| {
+            harmonic::solve(black_box(&case), &polars, &model, &state, &modes.modes, one).unwrap()
+        })
+    });
+    let refs = harmonic::node_references(&case, &polars, &model, &state);
+    let d = harmonic::node_derivatives(&refs, case.operating.rho);
+    let rayleigh = harmonic::Rayleigh::from_case(case.structure.damping, &modes.modes).unwrap();
+    let system = harmonic::DynamicSystem::of_model(
+        &model,
+        model.mass(),
+        model.stiffness_about(&state.structure),
+        harmonic::aero_stiffness(&model, &d),
+        harmonic::aero_damping(&model, &d),
+        rayleigh,
+    );
+    c.bench_function("harmonic/damped aeroelastic modes (10 modes)", |b| {
+        b.iter(|| {
+            harmonic::aeroelastic_modes(black_box(&system), &modes.modes, case.operating.omega)
+                .unwrap()
+        })
+    });
+    c.bench_function("pipeline/steady + 10 modes + harmonic 1..5P", |b| {
+        b.iter(|| {
+            let state = steady::elastic(
+                black_box(&case),
+                &polars,
+                &model,
+                steady::ElasticOptions::default(),
+            )
+            .unwrap();
+            let modes = modal::natural_modes_about(&model, state.structure.clone(), 10).unwrap();
+            harmonic::solve(&case, &polars, &model, &state, &modes.modes, options).unwrap()
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,1003 @@
+//! The frequency-domain dynamic response of the paper's sections 4.2–4.4:
+//! the blade's periodic response to the oblique inflow, harmonic by harmonic,
+//! about the steady aeroelastic state.
+//!
+//! About the steady state (3) the blade obeys (4)
+//! M ü + (C_R + C_AE) u̇ + (K_std + K_AE) u = F_dyn, and for the excitation
+//! at ω = iΩ (8) the complex amplitudes solve (9), (10)
+//!
+//! ```text
+//! K_dyn(iΩ) û_i = F̂_i,   K_dyn(ω) = −ω² M + jω (C_R + C_AE) + K_std + K_AE
+//! ```
+//!
+//! with one banded complex LU per harmonic. The pieces:
+//!
+//! - **K_std** = K_L + K_SP + K_PM + K_G(N_std): the tangent stiffness of the
+//!   steady state (constant, as the paper assumes); **M** the consistent mass.
+//! - **C_R** = α M + β K_std: Rayleigh damping from `structure.damping_ratio`
+//!   at the first two natural modes about the steady state (or α, β given).
+//! - **K_AE**, **C_AE**: the paper's linearisation of the quasi-steady section
+//!   model at the structural nodes ([`aero::paper_derivatives`]), assembled
+//!   with consistent load vectors of loads varying linearly between the nodes
+//!   (43): K_AE = −∂F/∂u, C_AE = −∂F/∂u̇ — appendix 7.2 with its typos
+//!   corrected (DESIGN.md §3.5) and with the moment of the lift about the
+//!   shear centre.
+//! - **F̂_i**: the external loads (41) of the non-uniform inflow: the wind
+//!   angle Φ(r, Ψ) (29) of the linear inflow model (Drees (25)–(27) by
+//!   default) at every node, Fourier-analysed (30); the 1P wind-speed
+//!   variation (31)–(33); the coning term β₀ v∞ cos α_H cos Ψ.
+//!
+//! Outputs: nodal amplitudes, the response over a revolution, internal loads
+//! along the span (mean and per-harmonic amplitudes), root and hub loads,
+//! DEF₇₅ (44), the 1P dynamic magnification and the estimate (45), damped
+//! aeroelastic modes, and applicability warnings.
+//!
+//! The mean of the response is the steady state; the mean shift of Φ over a
+//! revolution (the 0P part of the non-uniform inflow) is not added, as in the
+//! paper. The blade-frame θ_x is taken as the aerodynamic pitch change
+//! (straight blades; sweep and precone enter through the node positions and
+//! the flap slope only).
+
+use num_complex::Complex64;
+use serde::Serialize;
+
+use crate::aero::{self, SectionDerivatives, SectionReference};
+use crate::airfoil::AirfoilModel;
+use crate::banded::{BandMatrix, SingularMatrix};
+use crate::beam::{BeamModel, HALF_BANDWIDTH, NODE_DOFS, dof_index};
+use crate::case::{Case, Damping};
+use crate::inflow::{HarmonicAnalysis, Harmonics, InflowModel, RotorInflow};
+use crate::interp::linear_clamped;
+use crate::loads::{self, HubLoads};
+use crate::modal::{Mode, ModeKind};
+use crate::steady::{self, SteadyElastic};
+
+/// Settings of the harmonic analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicOptions {
+    /// Number of harmonics n: the response at 1P..nP (≥ 1).
+    pub harmonics: usize,
+    /// Azimuth samples per revolution of the wind angle (more than 2n).
+    pub azimuth_points: usize,
+    /// The linear inflow model of the wind angle (29).
+    pub inflow: InflowModel,
+}
+
+impl HarmonicOptions {
+    /// The case's `analysis` settings.
+    pub fn from_case(case: &Case) -> HarmonicOptions {
+        HarmonicOptions {
+            harmonics: case.analysis.harmonics,
+            azimuth_points: case.analysis.azimuth_points,
+            inflow: case.analysis.inflow_model,
+        }
+    }
+}
+
+/// Why the harmonic analysis failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HarmonicError {
+    /// The case does not rotate.
+    #[error("the harmonic response needs rotation: operating.omega is 0")]
+    NotRotating,
+    /// Rayleigh damping from a damping ratio needs two natural modes.
+    #[error(
+        "Rayleigh damping from structure.damping_ratio needs the first two natural modes, \
+         got {0}"
+    )]
+    TooFewModes(usize),
+    /// The dynamic stiffness is singular at an excitation frequency
+    /// (undamped resonance).
+    #[error(
+        "the dynamic stiffness K_dyn is singular at ω = {omega:.4} rad/s (an undamped \
+         resonance?): {source}"
+    )]
+    Singular {
+        /// Excitation frequency, rad/s.
+        omega: f64,
+        /// The zero pivot.
+        source: SingularMatrix,
+    },
+    /// The eigenvalue solver of the damped modes failed.
+    #[error("the eigenvalues of the damped aeroelastic system did not converge")]
+    Eigen,
+}
+
+/// Rayleigh damping C_R = α M + β K.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Rayleigh {
+    /// Mass-proportional coefficient α, 1/s.
+    pub alpha: f64,
+    /// Stiffness-proportional coefficient β, s.
+    pub beta: f64,
+}
+
+impl Rayleigh {
+    /// The coefficients of the case's damping: for a ratio ζ at the first two
+    /// natural circular frequencies ω₁, ω₂ (rad/s),
+    /// α = 2ζ ω₁ω₂/(ω₁ + ω₂), β = 2ζ/(ω₁ + ω₂) (ζ(ω) = α/(2ω) + βω/2).
+    pub fn from_case(damping: Damping, modes: &[Mode]) -> Result<Rayleigh, HarmonicError> {
+        match damping {
+            Damping::Rayleigh { alpha, beta } => Ok(Rayleigh { alpha, beta }),
+            Damping::Ratio(zeta) => {
+                if zeta == 0.0 {
+                    return Ok(Rayleigh {
+                        alpha: 0.0,
+                        beta: 0.0,
+                    });
+                }
+                if modes.len() < 2 {
+                    return Err(HarmonicError::TooFewModes(modes.len()));
+                }
+                let w1 = modes[0].omega_squared.max(0.0).sqrt();
+                let w2 = modes[1].omega_squared.max(0.0).sqrt();
+                Ok(Rayleigh {
+                    alpha: 2.0 * zeta * w1 * w2 / (w1 + w2),
+                    beta: 2.0 * zeta / (w1 + w2),
+                })
+            }
+        }
+    }
+
+    /// The damping ratio ζ(ω) = α/(2ω) + βω/2 this damping gives a mode at ω (rad/s).
+    pub fn ratio_at(&self, omega: f64) -> f64 {
+        self.alpha / (2.0 * omega) + self.beta * omega / 2.0
+    }
+}
+
+/// The linear dynamic system about the steady state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicSystem {
+    /// Mass matrix M.
+    pub mass: BandMatrix<f64>,
+    /// Steady tangent stiffness K_std.
+    pub k_std: BandMatrix<f64>,
+    /// Aerodynamic stiffness K_AE (not symmetric).
+    pub k_ae: BandMatrix<f64>,
+    /// Aerodynamic damping C_AE (not symmetric).
+    pub c_ae: BandMatrix<f64>,
+    /// Rayleigh coefficients of C_R.
+    pub rayleigh: Rayleigh,
+    /// K_std + K_AE.
+    pub stiffness: BandMatrix<f64>,
+    /// C_R + C_AE.
+    pub damping: BandMatrix<f64>,
+    /// DOF scales S of the equilibrated solves (1 for translations, 1/L for
+    /// rotations, L a mean element length): S K_dyn S has entries of one
+    /// magnitude, so the partial pivoting of the LU rarely interchanges rows.
+    scale: Vec<f64>,
+    scaled: [BandMatrix<f64>; 3],
+}
+
+impl DynamicSystem {
+    /// Builds the system from its parts; `length` (m) is the element length
+    /// that scales the rotational DOFs.
+    pub fn new(
+        mass: BandMatrix<f64>,
+        k_std: BandMatrix<f64>,
+        k_ae: BandMatrix<f64>,
+        c_ae: BandMatrix<f64>,
+        rayleigh: Rayleigh,
+        length: f64,
+    ) -> DynamicSystem {
+        let mut stiffness = k_std.clone();
+        stiffness.add_scaled(&k_ae, 1.0);
+        let mut damping = c_ae.clone();
+        damping.add_scaled(&mass, rayleigh.alpha);
+        damping.add_scaled(&k_std, rayleigh.beta);
+        let l = if length > 0.0 { length } else { 1.0 };
+        let scale: Vec<f64> = (0..mass.n())
+            .map(|i| if i % NODE_DOFS >= 3 { 1.0 / l } else { 1.0 })
+            .collect();
+        let scaled = [
+            stiffness.scaled(&scale),
+            damping.scaled(&scale),
+            mass.scaled(&scale),
+        ];
+        DynamicSystem {
+            mass,
+            k_std,
+            k_ae,
+            c_ae,
+            rayleigh,
+            stiffness,
+            damping,
+            scale,
+            scaled,
+        }
+    }
+
+    /// The system of a blade model: its mean element length scales the solves.
+    pub fn of_model(
+        model: &BeamModel,
+        mass: BandMatrix<f64>,
+        k_std: BandMatrix<f64>,
+        k_ae: BandMatrix<f64>,
+        c_ae: BandMatrix<f64>,
+        rayleigh: Rayleigh,
+    ) -> DynamicSystem {
+        let els = model.elements();
+        let length = els.iter().map(|e| e.length).sum::<f64>() / els.len().max(1) as f64;
+        DynamicSystem::new(mass, k_std, k_ae, c_ae, rayleigh, length)
+    }
+
+    /// The dynamic stiffness K_dyn(ω) (9) at ω (rad/s).
+    pub fn dynamic_stiffness(&self, omega: f64) -> BandMatrix<Complex64> {
+        BandMatrix::dynamic(&self.stiffness, &self.damping, &self.mass, omega)
+    }
+
+    /// û = K_dyn(ω)⁻¹ F̂ (10), solved as (S K_dyn S)(S⁻¹û) = S F̂.
+    pub fn solve(&self, omega: f64, load: &[Complex64]) -> Result<Vec<Complex64>, HarmonicError> {
+        let [k, c, m] = &self.scaled;
+        let lu = BandMatrix::dynamic(k, c, m, omega)
+            .lu()
+            .map_err(|source| HarmonicError::Singular { omega, source })?;
+        let mut x: Vec<Complex64> = load.iter().zip(&self.scale).map(|(f, s)| f * s).collect();
+        lu.solve_in_place(&mut x);
+        for (xi, s) in x.iter_mut().zip(&self.scale) {
+            *xi *= s;
+        }
+        Ok(x)
+    }
+
+    /// The static response (K_std + K_AE)⁻¹ F̂ (ω = 0), by a real LU.
+    pub fn solve_static(&self, load: &[Complex64]) -> Result<Vec<Complex64>, HarmonicError> {
+        let lu = self.scaled[0]
+            .clone()
+            .lu()
+            .map_err(|source| HarmonicError::Singular { omega: 0.0, source })?;
+        let part = |f: &dyn Fn(&Complex64) -> f64| {
+            let mut x: Vec<f64> = load
+                .iter()
+                .zip(&self.scale)
+                .map(|(z, s)| f(z) * s)
+                .collect();
+            lu.solve_in_place(&mut x);
+            x
+        };
+        let (re, im) = (part(&|z| z.re), part(&|z| z.im));
+        Ok(re
+            .iter()
+            .zip(&im)
+            .zip(&self.scale)
+            .map(|((a, b), s)| Complex64::new(a * s, b * s))
+            .collect())
+    }
+}
+
+/// The steady section state at spanwise coordinate `s` (m) of the steady
+/// aeroelastic solution: the reference of the linearisation there.
+pub fn reference_at(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    s: f64,
+) -> SectionReference {
+    let op = &case.operating;
+    let rot = &case.rotor;
+    let (_, _, chord, pitch, af) = steady::section_at(case, s, 0.0);
+    let u = &state.structure.u;
+    SectionReference::new(
+        &airfoils[af],
+        &steady::air_of(case),
+        s,
+        chord,
+        pitch,
+        linear_clamped(&case.blade.r, &case.blade.shear_center, s),
+        steady::nodal_at(model, u, 3, s),
+        steady::flap_slope(case, model, u, s),
+        op.omega * s,
+        op.v_inf * op.alpha_h.sin() + state.aero.lambda0 * op.omega * rot.radius,
+        (rot.blades, rot.hub_radius, rot.radius),
+    )
+}
+
+/// The section references at the structural nodes, root to tip.
+pub fn node_references(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+) -> Vec<SectionReference> {
+    model
+        .node_s()
+        .iter()
+        .map(|&s| reference_at(case, airfoils, model, state, s))
+        .collect()
+}
+
+/// The section derivatives of the paper's linearisation at each reference
+/// (zero where the air speed vanishes, e.g. a root at the rotor centre in hover).
+pub fn node_derivatives(references: &[SectionReference], rho: f64) -> Vec<SectionDerivatives> {
+    references
+        .iter()
+        .map(|x| {
+            if x.w > 1e-9 && rho > 0.0 {
+                aero::paper_derivatives(x, rho)
+            } else {
+                SectionDerivatives {
+                    twist: [0.0; 4],
+                    rates: [[0.0; 4]; 3],
+                }
+            }
+        })
+        .collect()
+}
+
+/// The load derivatives of a node with respect to its six DOFs: row d holds
+/// ∂(p_x, p_y, p_z, m_x)/∂u_d (stiffness) or ∂/∂u̇_d (damping).
+fn node_sensitivity(d: &SectionDerivatives, damping: bool) -> [[f64; 4]; NODE_DOFS] {
+    let mut out = [[0.0; 4]; NODE_DOFS];
+    if damping {
+        out[1] = d.rates[0];
+        out[2] = d.rates[1];
+        out[3] = d.rates[2];
+    } else {
+        out[3] = d.twist;
+    }
+    out
+}
+
+/// Assembles −∂F/∂u (or −∂F/∂u̇) of nodal loads linear between the nodes (43).
+fn assemble_aero(
+    model: &BeamModel,
+    derivatives: &[SectionDerivatives],
+    damping: bool,
+) -> BandMatrix<f64> {
+    let mut k = BandMatrix::zeros(model.dofs(), HALF_BANDWIDTH, HALF_BANDWIDTH);
+    for e in 0..model.elements().len() {
+        let w = model.load_matrix(e);
+        let rows = model.element_dof_indices(e);
+        for end in 0..2 {
+            let node = e + end;
+            let sens = node_sensitivity(&derivatives[node], damping);
+            for (dof, dp) in sens.iter().enumerate() {
+                let Some(j) = dof_index(node, dof) else {
+                    continue;
+                };
+                if dp.iter().all(|&x| x == 0.0) {
+                    continue;
+                }
+                for (a, ia) in rows.iter().enumerate() {
+                    let Some(i) = *ia else { continue };
+                    let v: f64 = (0..4).map(|c| w[a][4 * end + c] * dp[c]).sum();
+                    k.add(i, j, -v);
+                }
+            }
+        }
+    }
+    k
+}
+
+/// The aerodynamic stiffness K_AE = −∂F/∂u (appendix 7.2, corrected).
+pub fn aero_stiffness(model: &BeamModel, derivatives: &[SectionDerivatives]) -> BandMatrix<f64> {
+    assemble_aero(model, derivatives, false)
+}
+
+/// The aerodynamic damping C_AE = −∂F/∂u̇ (appendix 7.2, corrected).
+pub fn aero_damping(model: &BeamModel, derivatives: &[SectionDerivatives]) -> BandMatrix<f64> {
+    assemble_aero(model, derivatives, true)
+}
+
+/// The wind angle Φ(r, Ψ) (29) at each node's radius, Fourier-analysed (30).
+pub fn wind_angle_harmonics(
+    inflow: &RotorInflow,
+    radii: &[f64],
+    harmonics: usize,
+    points: usize,
+) -> Vec<Harmonics> {
+    let fft = HarmonicAnalysis::new(points);
+    let grid = azimuth_grid(points);
+    let mut samples = vec![0.0; points];
+    radii
+        .iter()
+        .map(|&r| {
+            for (x, e) in samples.iter_mut().zip(&grid) {
+                let f = inflow.at_trig(r, e.im, e.re);
+                *x = f.u_p.atan2(f.u_t);
+            }
+            fft.harmonics(&samples, harmonics)
+        })
+        .collect()
+}
+
+/// e^{jΨ_n} at `points` equally spaced azimuths Ψ_n = 2πn/points.
+pub fn azimuth_grid(points: usize) -> Vec<Complex64> {
+    (0..points)
+        .map(|k| Complex64::from_polar(1.0, std::f64::consts::TAU * k as f64 / points as f64))
+        .collect()
+}
+
+/// The external load amplitudes (41) of harmonic `order` at every node,
+/// (p_x, p_y, p_z, m_x).
+pub fn node_excitation(
+    references: &[SectionReference],
+    wind_angle: &[Harmonics],
+    rho: f64,
+    order: usize,
+    inflow: &RotorInflow,
+) -> Vec<[Complex64; 4]> {
+    references
+        .iter()
+        .zip(wind_angle)
+        .map(|(x, phi)| {
+            if x.w > 1e-9 && rho > 0.0 {
+                aero::paper_excitation(
+                    x,
+                    rho,
+                    order,
+                    inflow.omega,
+                    inflow.v_plane,
+                    phi.amplitudes[order - 1],
+                )
+            } else {
+                [Complex64::new(0.0, 0.0); 4]
+            }
+        })
+        .collect()
+}
+
+/// Consistent nodal load vector (43) of complex node loads.
+pub fn load_vector(model: &BeamModel, node_loads: &[[Complex64; 4]]) -> Vec<Complex64> {
+    let mut f = vec![Complex64::new(0.0, 0.0); model.dofs()];
+    for e in 0..model.elements().len() {
+        let fe = model.element_nodal_loads(e, [node_loads[e], node_loads[e + 1]]);
+        for (a, ia) in model.element_dof_indices(e).iter().enumerate() {
+            if let Some(i) = *ia {
+                f[i] += fe[a];
+            }
+        }
+    }
+    f
+}
+
+/// The structural response at one node: six DOFs and the internal loads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeResponse {
+    /// Spanwise coordinate s, m.
+    pub s: f64,
+    /// u_x, u_y, u_z (m), θ_x, θ_y, θ_z (rad), blade frame: mean (steady)
+    /// and harmonics.
+    pub displacement: [Harmonics; 6],
+    /// Internal loads that the inboard part exerts on the outboard part,
+    /// [F_x, F_y, F_z, M_x, M_y, M_z] (N, N m), blade frame — axial force,
+    /// lag shear, flap shear, torque, flap bending, lag bending; zero at the tip.
+    pub internal: [Harmonics; 6],
+}
+
+/// A damped aeroelastic mode: an eigenvalue λ of (M, C_R + C_AE, K_std + K_AE).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DampedMode {
+    /// 1-based, in ascending frequency.
+    pub index: usize,
+    /// Undamped natural frequency |λ|/2π, Hz.
+    pub frequency_hz: f64,
+    /// Damped frequency Im λ / 2π, Hz.
+    pub damped_frequency_hz: f64,
+    /// Frequency per revolution |λ|/Ω.
+    pub per_rev: f64,
+    /// Damping ratio ζ = −Re λ / |λ|; negative: unstable.
+    pub damping_ratio: f64,
+    /// Kind of the structural mode that dominates it.
+    pub kind: ModeKind,
+}
+
+/// The estimate (45) of the 1P flap deflection at 75 % radius.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    /// 1P amplitude of DEF₇₅ (44).
+    pub def75: f64,
+    /// 1P dynamic magnification H(Ω)₇₅ of u_z there.
+    pub magnification: f64,
+    /// Steady flap deflection u_z,std there, m.
+    pub u_z_steady: f64,
+    /// DEF₇₅ · H(Ω)₇₅ · u_z,std, m.
+    pub u_z: f64,
+    /// The 1P amplitude of u_z there from the full harmonic solution, m.
+    pub u_z_harmonic: f64,
+}
+
+/// The harmonic response of the blade.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HarmonicResponse {
+    /// Rotor speed Ω, rad/s.
+    pub omega: f64,
+    /// The harmonic orders i = 1..n.
+    pub orders: Vec<usize>,
+    /// The damping used.
+    pub rayleigh: Rayleigh,
+    /// The linear inflow model's gradients and wake skew.
+    pub inflow: RotorInflow,
+    /// Complex nodal amplitudes û_i (free DOFs), per harmonic.
+    pub amplitudes: Vec<Vec<Complex64>>,
+    /// Per node, root to tip.
+    pub nodes: Vec<NodeResponse>,
+    /// The six DOFs at the tip node.
+    pub tip: [Harmonics; 6],
+    /// The six DOFs at 75 % radius (interpolated with the shape functions).
+    pub r75: [Harmonics; 6],
+    /// Root loads (the root row of the internal loads).
+    pub root: [Harmonics; 6],
+    /// Loads of all blades on the hub, fixed frame (harmonics 1..n+1).
+    pub hub: HubLoads,
+    /// DEF₇₅(t) (44): mean and harmonics.
+    pub def75: Harmonics,
+    /// The wind angle Φ(r, Ψ) (29) at each node: mean and harmonics, rad.
+    pub wind_angle: Vec<Harmonics>,
+    /// 1P dynamic magnification |K_dyn(Ω)⁻¹F̂₁| / |K_dyn(0)⁻¹F̂₁| of u_z at 75 % radius.
+    pub magnification_1p: f64,
+    /// The estimate (45) beside the full result.
+    pub estimate: Estimate,
+    /// The section references at the nodes.
+    pub sections: Vec<SectionReference>,
+    /// The external load vectors F̂_i (free DOFs), per harmonic.
+    pub loads: Vec<Vec<Complex64>>,
+    /// Things the user must know.
+    pub warnings: Vec<String>,
+}
+
+/// Harmonics of one DOF from the steady value and the amplitude vectors.
+fn dof_signal(steady: f64, amplitudes: &[Vec<Complex64>], index: Option<usize>) -> Harmonics {
+    Harmonics {
+        mean: steady,
+        amplitudes: amplitudes
+            .iter()
+            .map(|u| index.map_or(Complex64::new(0.0, 0.0), |i| u[i]))
+            .collect(),
+    }
+}
+
+/// The complex field at s from a complex free-DOF vector (real and
+/// imaginary parts interpolated separately; the interpolation is linear).
+fn complex_at(model: &BeamModel, u: &[Complex64], s: f64) -> [Complex64; 6] {
+    let re: Vec<f64> = u.iter().map(|z| z.re).collect();
+    let im: Vec<f64> = u.iter().map(|z| z.im).collect();
+    let (a, b) = (model.displacement_at(&re, s), model.displacement_at(&im, s));
+    std::array::from_fn(|k| Complex64::new(a[k], b[k]))
+}
+
+/// Node loads of the blade's motion û at ω: Δp = ∂p/∂θ_x θ̂_x + jω ∂p/∂u̇ û.
+fn motion_loads(
+    derivatives: &[SectionDerivatives],
+    u: &[Complex64],
+    omega: f64,
+) -> Vec<[Complex64; 4]> {
+    let j = Complex64::new(0.0, omega);
+    derivatives
+        .iter()
+        .enumerate()
+        .map(|(node, d)| {
+            let at = |dof| dof_index(node, dof).map_or(Complex64::new(0.0, 0.0), |i| u[i]);
+            let (uy, uz, tx) = (at(1), at(2), at(3));
+            std::array::from_fn(|c| {
+                d.twist[c] * tx + j * (d.rates[0][c] * uy + d.rates[1][c] * uz + d.rates[2][c] * tx)
+            })
+        })
+        .collect()
+}
+
+/// The force and moment the inboard node exerts on element `e` (the first
+/// six of its end forces) in the harmonic motion û at ω under the total
+/// dynamic node loads `p` (external plus motion):
+/// rows 0..6 of (K_e − ω² M_e + jω (α M_e + β K_e)) û_e − F̂_e.
+fn element_inner_forces(
+    model: &BeamModel,
+    e: usize,
+    k: &crate::beam::ElementMatrix,
+    rayleigh: Rayleigh,
+    omega: f64,
+    u: &[Complex64],
+    p: [[Complex64; 4]; 2],
+) -> [Complex64; 6] {
+    let m = model.element_mass(e);
+    let map = model.element_dof_indices(e);
+    let ue: [Complex64; 12] =
+        std::array::from_fn(|a| map[a].map_or(Complex64::new(0.0, 0.0), |i| u[i]));
+    let ck = Complex64::new(1.0, omega * rayleigh.beta);
+    let cm = Complex64::new(-omega * omega, omega * rayleigh.alpha);
+    let w = model.load_matrix(e);
+    std::array::from_fn(|a| {
+        let (mut ku, mut mu) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        for b in 0..12 {
+            ku += ue[b] * k[a][b];
+            mu += ue[b] * m[a][b];
+        }
+        let fe: Complex64 = (0..8).map(|c| p[c / 4][c % 4] * w[a][c]).sum();
+        ck * ku + cm * mu - fe
+    })
+}
+
+/// The harmonic response of the blade about its steady aeroelastic state.
+///
+/// `modes`: the natural modes about that state (for Rayleigh damping from a
+/// ratio and the resonance warning; at least two for a damping ratio).
+pub fn solve(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    modes: &[Mode],
+    options: HarmonicOptions,
+) -> Result<HarmonicResponse, HarmonicError> {
+    let op = &case.operating;
+    let rot = &case.rotor;
+    let omega = op.omega;
+    if omega <= 0.0 {
+        return Err(HarmonicError::NotRotating);
+    }
+    let n = options.harmonics.max(1);
+    let points = options.azimuth_points.max(2 * n + 1);
+    let rho = op.rho;
+    let references = node_references(case, airfoils, model, state);
+    let derivatives = node_derivatives(&references, rho);
+    let rayleigh = Rayleigh::from_case(case.structure.damping, modes)?;
+    let system = DynamicSystem::of_model(
+        model,
+        model.mass(),
+        model.stiffness_about(&state.structure),
+        aero_stiffness(model, &derivatives),
+        aero_damping(model, &derivatives),
+        rayleigh,
+    );
+    let inflow = RotorInflow::new(
+        options.inflow,
+        state.aero.lambda0,
+        omega,
+        rot.radius,
+        op.v_inf,
+        op.alpha_h,
+    );
+    let wind_angle = wind_angle_harmonics(&inflow, model.node_s(), n, points);
+    let mut amplitudes = Vec::with_capacity(n);
+    let mut loads = Vec::with_capacity(n);
+    let mut node_loads = Vec::with_capacity(n);
+    for i in 1..=n {
+        let p = node_excitation(&references, &wind_angle, rho, i, &inflow);
+        let f = load_vector(model, &p);
+        amplitudes.push(system.solve(i as f64 * omega, &f)?);
+        loads.push(f);
+        node_loads.push(p);
+    }
+
+    // Internal loads: element end forces per harmonic.
+    let elements = model.elements().len();
+    let k_elements: Vec<_> = (0..elements)
+        .map(|e| model.element_stiffness_about(e, omega, &state.structure.axial))
+        .collect();
+    let mut internal_amp = vec![vec![[Complex64::new(0.0, 0.0); 6]; n]; elements + 1];
+    for (h, (u, p_ext)) in amplitudes.iter().zip(&node_loads).enumerate() {
+        let w = (h + 1) as f64 * omega;
+        let p_motion = motion_loads(&derivatives, u, w);
+        let total: Vec<[Complex64; 4]> = p_ext
+            .iter()
+            .zip(&p_motion)
+            .map(|(a, b)| std::array::from_fn(|c| a[c] + b[c]))
+            .collect();
+        for (e, k) in k_elements.iter().enumerate() {
+            internal_amp[e][h] =
+                element_inner_forces(model, e, k, rayleigh, w, u, [total[e], total[e + 1]]);
+        }
+    }
+    let u_std = &state.structure.u;
+    let nodes: Vec<NodeResponse> = (0..=elements)
+        .map(|j| NodeResponse {
+            s: model.node_s()[j],
+            displacement: std::array::from_fn(|d| {
+                let index = dof_index(j, d);
+                dof_signal(index.map_or(0.0, |i| u_std[i]), &amplitudes, index)
+            }),
+            internal: std::array::from_fn(|c| Harmonics {
+                mean: state.nodes.get(j).map_or(0.0, |x| x.internal[c]),
+                amplitudes: internal_amp[j].iter().map(|f| f[c]).collect(),
+            }),
+        })
+        .collect();
+    let tip = nodes[elements].displacement.clone();
+    let root = nodes[0].internal.clone();
+    let s75 = 0.75 * rot.radius;
+    let r75_steady = model.displacement_at(u_std, s75);
+    let r75_amp: Vec<[Complex64; 6]> = amplitudes
+        .iter()
+        .map(|u| complex_at(model, u, s75))
+        .collect();
+    let r75: [Harmonics; 6] = std::array::from_fn(|d| Harmonics {
+        mean: r75_steady[d],
+        amplitudes: r75_amp.iter().map(|a| a[d]).collect(),
+    });
+    let root_position = model.nodes()[0];
+    let hub = loads::hub_loads(
+        &root,
+        root_position,
+        rot.blades,
+        n + 1,
+        points.max(8 * (n + 1)),
+    );
+
+    // DEF₇₅ (44) with the steady section state at 75 % radius.
+    let x75 = reference_at(case, airfoils, model, state, s75);
+    let def75 = {
+        let fft = HarmonicAnalysis::new(points);
+        let samples: Vec<f64> = azimuth_grid(points)
+            .iter()
+            .map(|e| {
+                let f = inflow.at_trig(s75, e.im, e.re);
+                let w = x75.w + (f.u_t - x75.u_t);
+                let cl = x75.cl + x75.cl_alpha * (x75.phi - f.u_p.atan2(f.u_t));
+                if x75.cl != 0.0 {
+                    (w / x75.w).powi(2) * cl / x75.cl - 1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        fft.harmonics(&samples, n)
+    };
+
+    // 1P dynamic magnification of u_z at 75 % radius against the static
+    // response to the same load, K_dyn(0) = K_std + K_AE.
+    let static_1p = system.solve_static(&loads[0])?;
+    let u75 = |u: &[Complex64]| complex_at(model, u, s75)[2].norm();
+    let static_75 = u75(&static_1p);
+    let magnification_1p = if static_75 > 0.0 {
+        u75(&amplitudes[0]) / static_75
+    } else {
+        1.0
+    };
+    let def1 = def75.amplitudes.first().map_or(0.0, |a| a.norm());
+    let estimate = Estimate {
+        def75: def1,
+        magnification: magnification_1p,
+        u_z_steady: r75_steady[2],
+        u_z: def1 * magnification_1p * r75_steady[2].abs(),
+        u_z_harmonic: r75[2].amplitudes[0].norm(),
+    };
+
+    let warnings = applicability(
+        case,
+        airfoils,
+        &references,
+        &nodes,
+        &wind_angle,
+        &inflow,
+        modes,
+        omega,
+        n,
+    );
+    Ok(HarmonicResponse {
+        omega,
+        orders: (1..=n).collect(),
+        rayleigh,
+        inflow,
+        amplitudes,
+        nodes,
+        tip,
+        r75,
+        root,
+        hub,
+        def75,
+        wind_angle,
+        magnification_1p,
+        estimate,
+        sections: references,
+        loads,
+        warnings,
+    })
+}
+
+/// Where the harmonic result should not be trusted (DESIGN.md §3.5).
+#[allow(clippy::too_many_arguments)]
+fn applicability(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    references: &[SectionReference],
+    nodes: &[NodeResponse],
+    wind_angle: &[Harmonics],
+    inflow: &RotorInflow,
+    modes: &[Mode],
+    omega: f64,
+    n: usize,
+) -> Vec<String> {
+    let grid = &azimuth_grid(72);
+    let mut warnings = Vec::new();
+    let op = &case.operating;
+    if op.rho == 0.0 {
+        warnings.push("rho = 0: in vacuo, no aerodynamic excitation, the response is zero".into());
+    }
+    let mu = inflow.v_plane / (omega * case.rotor.radius);
+    if mu > 0.3 {
+        warnings.push(format!(
+            "advance ratio μ = {mu:.3} > 0.3: beyond the method's range of application \
+             (paper §4, \"Applicability and Constraints\")"
+        ));
+    }
+    // The angle of attack over a revolution against the polar's linear range:
+    // the lift of the polar at the extreme angles against the linear model's.
+    let mut outside: Vec<(f64, f64)> = Vec::new();
+    if op.rho > 0.0 {
+        for ((x, node), phi) in references.iter().zip(nodes).zip(wind_angle) {
+            if x.w <= 1e-9 || x.loss < 0.05 {
+                continue;
+            }
+            let (_, _, _, _, af) = steady::section_at(case, x.r, 0.0);
+            // Δα over the revolution as one periodic signal: the dynamic
+            // twist, the plunge and pitch rates (18), −ΔΦ with its rate, and
+            // the coning term (the same terms as the excitation).
+            let k = x.pitch_rate_arm() / x.w;
+            let (sp, cp) = x.phi.sin_cos();
+            let jw = |i: usize| Complex64::new(0.0, (i + 1) as f64 * omega);
+            let d = &node.displacement;
+            let delta = Harmonics {
+                mean: x.phi - phi.mean,
+                amplitudes: (0..phi.amplitudes.len())
+                    .map(|i| {
+                        let rate = |c: usize| d[c].amplitudes[i] * jw(i);
+                        let mut a =
+                            d[3].amplitudes[i] + (rate(1) * sp - rate(2) * cp) / x.w + rate(3) * k
+                                - phi.amplitudes[i] * (Complex64::new(1.0, 0.0) + jw(i) * k);
+                        if i == 0 {
+                            a -= cp * x.flap_slope * inflow.v_plane / x.w;
+                        }
+                        a
+                    })
+                    .collect(),
+            };
+            let s = delta.samples_with(grid);
+            let lo = x.alpha + s.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+            let hi = x.alpha + s.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v));
+            let mut worst: Option<(f64, f64)> = None;
+            for a in [lo, hi] {
+                let c = airfoils[af].coefficients(a, x.reynolds, x.mach);
+                let linear = x.cl + x.cl_alpha * (a - x.alpha);
+                let dev = (c.cl - linear).abs();
+                if (c.post_stall || dev > 0.1 * x.cl.abs().max(0.2))
+                    && worst.is_none_or(|(_, d)| dev > d)
+                {
+                    worst = Some((a, dev));
+                }
+            }
+            if let Some((a, _)) = worst {
+                outside.push((x.r, a));
+            }
+        }
+    }
+    if let (Some(first), Some(last)) = (outside.first(), outside.last()) {
+        let worst = outside
+            .iter()
+            .map(|x| x.1)
+            .fold(0.0f64, |m, a| if a.abs() > m.abs() { a } else { m });
+        warnings.push(format!(
+            "angle of attack leaves the linear range of the polar during the revolution at {} \
+             nodes (r = {:.3} .. {:.3} m; extreme α = {:.1}°): the linearised lift overstates \
+             or understates the loads there",
+            outside.len(),
+            first.0,
+            last.0,
+            worst.to_degrees()
+        ));
+    }
+    for m in modes {
+        let w = m.omega_squared.max(0.0).sqrt();
+        for i in 1..=n {
+            let x = i as f64 * omega;
+            if w > 0.0 && ((x - w) / w).abs() < 0.05 {
+                warnings.push(format!(
+                    "harmonic {i}P ({:.2} Hz) lies within 5 % of natural mode {} ({}, {:.2} Hz): \
+                     near resonance the result depends strongly on the damping",
+                    x / std::f64::consts::TAU,
+                    m.index,
+                    m.kind,
+                    m.frequency_hz
+                ));
+            }
+        }
+    }
+    warnings
+}
+
+/// The transfer function (10) of one response quantity over ω: for the load
+/// pattern `load` (e.g. F̂₁), `probe(K_dyn(ω)⁻¹ F̂)` at each ω (rad/s).
+pub fn transfer(
+    system: &DynamicSystem,
+    load: &[Complex64],
+    omegas: &[f64],
+    probe: &dyn Fn(&[Complex64]) -> Complex64,
+) -> Result<Vec<Complex64>, HarmonicError> {
+    omegas
+        .iter()
+        .map(|&w| system.solve(w, load).map(|u| probe(&u)))
+        .collect()
+}
+
+/// The probe of u_z (or any DOF `dof`) at spanwise coordinate `s`.
+pub fn displacement_probe(
+    model: &BeamModel,
+    s: f64,
+    dof: usize,
+) -> impl Fn(&[Complex64]) -> Complex64 + '_ {
+    move |u| complex_at(model, u, s)[dof]
+}
+
+/// The damped aeroelastic modes: the eigenvalues of (M, C, K) of `system`
+/// reduced to the structural modes `modes` (mass-normalised shapes Φ):
+/// M_r q̈ + C_r q̇ + K_r q = 0 with M_r = ΦᵀMΦ, C_r = ΦᵀCΦ, K_r = ΦᵀKΦ, as
+/// the first-order system [q̇; q̈] = [0 I; −M_r⁻¹K_r −M_r⁻¹C_r] [q; q̇].
+/// Each oscillatory pair is reported once; a real positive eigenvalue (static
+/// divergence) is reported with frequency 0 and ζ = −1.
+pub fn aeroelastic_modes(
+    system: &DynamicSystem,
+    modes: &[Mode],
+    omega: f64,
+) -> Result<Vec<DampedMode>, HarmonicError> {
+    use faer::Mat;
+    use faer::linalg::solvers::Solve;
+    let m = modes.len();
+    if m == 0 {
+        return Ok(Vec::new());
+    }
+    let project = |a: &BandMatrix<f64>| -> Mat<f64> {
+        let av: Vec<Vec<f64>> = modes.iter().map(|x| a.mul_vec(&x.shape)).collect();
+        Mat::from_fn(m, m, |i, j| {
+            modes[i].shape.iter().zip(&av[j]).map(|(p, q)| p * q).sum()
+        })
+    };
+    let (mr, cr, kr) = (
+        project(&system.mass),
+        project(&system.damping),
+        project(&system.stiffness),
+    );
+    let lu = mr.partial_piv_lu();
+    let minv_k = lu.solve(&kr);
+    let minv_c = lu.solve(&cr);
+    let a = Mat::from_fn(2 * m, 2 * m, |i, j| match (i < m, j < m) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(i == j - m),
+        (false, true) => -minv_k[(i - m, j)],
+        (false, false) => -minv_c[(i - m, j - m)],
+    });
+    let eig = a.eigen().map_err(|_| HarmonicError::Eigen)?;
+    let s = eig.S();
+    let u = eig.U();
+    let mut out = Vec::new();
+    for k in 0..2 * m {
+        let l = s[k];
+        let lambda = Complex64::new(l.re, l.im);
+        let size = lambda.norm();
+        let oscillatory = lambda.im > 1e-9 * size.max(1.0);
+        let divergent = lambda.im.abs() <= 1e-9 * size.max(1.0) && lambda.re > 0.0;
+        if !(oscillatory || divergent) {
+            continue;
+        }
+        // The dominant structural mode in the eigenvector's displacement part.
+        let dominant = (0..m)
+            .max_by(|&a, &b| {
+                let na =
+                    u[(a, k)].re.hypot(u[(a, k)].im) * modes[a].omega_squared.abs().sqrt().max(1.0);
+                let nb =
+                    u[(b, k)].re.hypot(u[(b, k)].im) * modes[b].omega_squared.abs().sqrt().max(1.0);
+                na.total_cmp(&nb)
+            })
+            .unwrap_or(0);
+        out.push(DampedMode {
+            index: 0,
+            frequency_hz: if oscillatory {
+                size / std::f64::consts::TAU
+            } else {
+                0.0
+            },
+            damped_frequency_hz: lambda.im.max(0.0) / std::f64::consts::TAU,
+            per_rev: if omega > 0.0 && oscillatory {
+                size / omega
+            } else {
+                0.0
+            },
+            damping_ratio: if oscillatory { -lambda.re / size } else { -1.0 },
+            kind: modes[dominant].kind,
+        });
+    }
+    out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    for (i, x) in out.iter_mut().enumerate() {
+        x.index = i + 1;
+    }
+    Ok(out)
+}
