@@ -741,7 +741,8 @@ pub fn elastic(
         )?;
         let du: Vec<f64> = next.u.iter().zip(&state.u).map(|(a, b)| a - b).collect();
         residual = norm(&du) / norm(&next.u).max(f64::MIN_POSITIVE);
-        let thrust_change = ((aero.thrust - last_thrust) / aero.thrust).abs();
+        // Relative to the thrust, absolute in vacuo (no thrust at all).
+        let thrust_change = (aero.thrust - last_thrust).abs() / aero.thrust.abs().max(1e-300);
         last_thrust = aero.thrust;
         let tip_twist = next.u[next.u.len() - 3];
         if !tip_twist.is_finite() || tip_twist.abs() > 0.5 {
