@@ -2,6 +2,7 @@
 //! flight, from the command line. A thin layer over the `liftprop` library.
 
 mod check;
+mod harmonic;
 mod modes;
 mod polars;
 mod steady;
@@ -76,6 +77,20 @@ enum Command {
         /// Also write the diagram as CSV to this file.
         #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
+    },
+    /// Frequency-domain dynamic response (the paper's method).
+    ///
+    /// The periodic blade response to the oblique inflow, harmonic by harmonic
+    /// (1P..nP), about the steady aeroelastic state: deflections and phases,
+    /// DEF75 (44), the 1P dynamic magnification beside the estimate (45), root
+    /// and hub loads, damped aeroelastic modes, the transfer function of u_z at
+    /// 75 % radius (in the JSON). Needs rotation.
+    Harmonic {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Number of harmonics n (1P..nP) [default: the case's analysis.harmonics].
+        #[arg(long, value_name = "N")]
+        harmonics: Option<usize>,
     },
 }
 
@@ -188,6 +203,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 .into());
             }
             modes::campbell(&c, &range, count as usize, case.json, csv.as_deref())
+        }
+        Command::Harmonic { case, harmonics } => {
+            let (c, _) = case.load()?;
+            harmonic::run(&c, harmonics, case.json)
         }
     }
 }

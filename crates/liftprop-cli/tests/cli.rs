@@ -121,10 +121,10 @@ fn help_lists_only_working_commands() {
     let help = stdout(&liftprop(&["--help"], dir.path()));
     assert!(help.contains("example") && help.contains("check"), "{help}");
     assert!(
-        help.contains("modes") && help.contains("campbell"),
+        help.contains("modes") && help.contains("campbell") && help.contains("harmonic"),
         "{help}"
     );
-    for later in ["harmonic", "transient", "sweep", "compare"] {
+    for later in ["transient", "sweep", "compare"] {
         assert!(
             !help.contains(later),
             "`{later}` listed before it works:\n{help}"
@@ -215,6 +215,129 @@ fn campbell_tracks_modes_over_speed() {
     assert_eq!(o.status.code(), Some(2));
     let o = liftprop(&["campbell", "--rpm", "10:5:3"], dir.path());
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// The 1P amplitude of the tip flap deflection u_z, m.
+fn tip_uz_1p(v: &serde_json::Value) -> f64 {
+    v["tip"]["u_z"]["amplitude"][0].as_f64().unwrap()
+}
+
+#[test]
+fn harmonic_json_follows_the_interface() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&liftprop(&["harmonic", "--json"], dir.path()));
+    let n = 5;
+    assert_eq!(v["harmonics"], serde_json::json!([1, 2, 3, 4, 5]));
+    let len = |x: &serde_json::Value, what: &str| {
+        x.as_array()
+            .unwrap_or_else(|| panic!("{what} is an array"))
+            .len()
+    };
+    for place in ["tip", "r75"] {
+        for dof in ["u_z", "u_y", "theta_x"] {
+            let d = &v[place][dof];
+            assert!(d["mean"].is_number(), "{place}.{dof}.mean");
+            assert_eq!(len(&d["amplitude"], "amplitude"), n, "{place}.{dof}");
+            assert_eq!(len(&d["phase_deg"], "phase_deg"), n, "{place}.{dof}");
+        }
+    }
+    assert!(v["def75"]["mean"].is_number());
+    assert_eq!(len(&v["def75"]["amplitude"], "def75.amplitude"), n);
+    assert!(v["magnification_1p"].as_f64().unwrap() > 0.0);
+    for load in [
+        "flap_bending",
+        "lag_bending",
+        "torque",
+        "radial_force",
+        "flap_shear",
+        "lag_shear",
+    ] {
+        let l = &v["root_loads"][load];
+        assert!(l["mean"].is_number(), "root_loads.{load}.mean");
+        assert!(
+            l["alternating"].is_number(),
+            "root_loads.{load}.alternating"
+        );
+        assert_eq!(len(&l["amplitude"], "amplitude"), n, "root_loads.{load}");
+    }
+    assert!(v["elapsed_s"].as_f64().unwrap() >= 0.0);
+    // The fixed frame carries harmonics 1..n+1; the span table one row per node.
+    assert_eq!(
+        len(&v["hub_loads"]["force"]["z"]["amplitude"], "hub"),
+        n + 1
+    );
+    assert_eq!(len(&v["span"], "span"), 21);
+    assert_eq!(len(&v["transfer"]["u_z_r75"], "transfer"), 241);
+    assert_eq!(v["transfer"]["u_z_r75"][0], 1.0);
+    let modes = v["damped_modes"].as_array().unwrap();
+    assert!(!modes.is_empty());
+    assert!(modes.iter().all(|m| m["unstable"] == false), "{modes:?}");
+    // The blade flaps once per revolution, by centimetres, not by metres.
+    let a = tip_uz_1p(&v);
+    assert!(a.is_finite() && a > 0.0 && a < 0.2, "{a}");
+    // The estimate (45) is quoted beside the full solution's 1P amplitude at r75.
+    let r75 = v["r75"]["u_z"]["amplitude"][0].as_f64().unwrap();
+    let e = v["estimate_45"]["u_z_harmonic_m"].as_f64().unwrap();
+    assert!((r75 - e).abs() <= 1e-12 * e, "{r75} vs {e}");
+
+    let one = json(&liftprop(
+        &["harmonic", "--json", "--harmonics", "1"],
+        dir.path(),
+    ));
+    assert_eq!(one["harmonics"], serde_json::json!([1]));
+    assert_eq!(len(&one["tip"]["u_z"]["amplitude"], "amplitude"), 1);
+    assert_eq!(len(&one["def75"]["amplitude"], "amplitude"), 1);
+    assert_eq!(
+        len(&one["root_loads"]["flap_bending"]["amplitude"], "amplitude"),
+        1
+    );
+
+    // Almost hover: no oblique inflow, no dynamic response (μ → 0): the
+    // amplitude scales with v∞ (0.001 / 22 = 4.5e-5 of the example's).
+    let hover = json(&liftprop(
+        &["harmonic", "--json", "--set", "operating.v_inf=0.001"],
+        dir.path(),
+    ));
+    let h = tip_uz_1p(&hover);
+    assert!(h < 5e-4 * a, "{h} vs {a}");
+}
+
+#[test]
+fn harmonic_bad_input_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = liftprop(&["harmonic", "--set", "operating.omega=0"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("rotation"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+    for n in ["0", "40"] {
+        let o = liftprop(&["harmonic", "--harmonics", n], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{n}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--harmonics"), "{}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+    }
+}
+
+#[test]
+fn harmonic_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = liftprop(&["harmonic"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = stdout(&o);
+    assert!(!table.contains("UNSTABLE"), "{table}");
+    assert!(!stderr(&o).contains("UNSTABLE"), "{}", stderr(&o));
+    for needle in [
+        "(45)",
+        "full harmonic solution",
+        "DEF₇₅",
+        "tip u_z",
+        "flap bending",
+        "hub load",
+        "damped aeroelastic modes",
+        "1P",
+        "5P",
+    ] {
+        assert!(table.contains(needle), "table lacks {needle}:\n{table}");
+    }
 }
 
 #[test]

@@ -199,7 +199,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 150, .. ProptestConfig::default() })]
 
     /// Valid but odd cases (numbers of the example replaced by random ones)
-    /// through the beam model, the modal analysis and the steady solutions:
+    /// through the beam model, the modal analysis, the steady solutions and
+    /// the harmonic response:
     /// an error or a result, never a panic.
     #[test]
     fn odd_valid_cases_never_panic_in_the_modal_analysis(
@@ -224,12 +225,23 @@ proptest! {
             // The steady solutions too: a result or an error, never a panic.
             if let Ok(airfoils) = liftprop::airfoil::load(&case) {
                 let _ = liftprop::steady::rigid(&case, &airfoils);
-                let _ = liftprop::steady::elastic(
+                let state = liftprop::steady::elastic(
                     &case,
                     &airfoils,
                     &model,
                     liftprop::steady::ElasticOptions::default(),
                 );
+                // And the harmonic response about it, with its damped modes.
+                if let Ok(state) = state {
+                    if let Ok(modes) =
+                        liftprop::modal::natural_modes_about(&model, state.structure.clone(), 4)
+                    {
+                        let options = liftprop::harmonic::HarmonicOptions::from_case(&case);
+                        let _ = liftprop::harmonic::solve(
+                            &case, &airfoils, &model, &state, &modes.modes, options,
+                        );
+                    }
+                }
             }
         }
     }

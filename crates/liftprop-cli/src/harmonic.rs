@@ -1,0 +1,516 @@
+//! `liftprop harmonic`: the frequency-domain dynamic response (sections
+//! 4.2–4.4 of the paper) about the steady aeroelastic state.
+
+use liftprop::beam::BeamModel;
+use liftprop::case::Case;
+use liftprop::harmonic::{self, DampedMode, DynamicSystem, HarmonicOptions, HarmonicResponse};
+use liftprop::inflow::{Harmonics, InflowModel};
+use serde_json::{Value, json};
+
+use crate::BadInput;
+use crate::table::Table;
+
+/// Largest number of harmonics (the same bound as `analysis.harmonics`).
+const MAX_HARMONICS: usize = 50;
+/// Natural modes about the steady state used for Rayleigh damping, the
+/// resonance warnings and the damped aeroelastic modes.
+const MODE_COUNT: usize = 10;
+/// Frequencies of the transfer function, 0 to (n + 1) Ω.
+const TRANSFER_POINTS: usize = 241;
+
+/// Root load components: (JSON name, table label, index into the internal
+/// loads [F_x, F_y, F_z, M_x, M_y, M_z], unit).
+const ROOT_LOADS: [(&str, &str, usize, &str); 6] = [
+    ("flap_bending", "flap bending M_y", 4, "N m"),
+    ("lag_bending", "lag bending M_z", 5, "N m"),
+    ("torque", "torque M_x", 3, "N m"),
+    ("radial_force", "radial force F_x", 0, "N"),
+    ("flap_shear", "flap shear F_z", 2, "N"),
+    ("lag_shear", "lag shear F_y", 1, "N"),
+];
+
+/// The name of an inflow model as written in the case file.
+fn inflow_name(m: InflowModel) -> &'static str {
+    match m {
+        InflowModel::Drees => "drees",
+        InflowModel::Coleman => "coleman",
+        InflowModel::WhiteBlake => "white-blake",
+        InflowModel::PittPeters => "pitt-peters",
+    }
+}
+
+/// The options of the case with the `--harmonics` override, checked.
+fn options(case: &Case, harmonics: Option<usize>) -> Result<HarmonicOptions, BadInput> {
+    let mut options = HarmonicOptions::from_case(case);
+    if let Some(n) = harmonics {
+        let points = case.analysis.azimuth_points;
+        if !(1..=MAX_HARMONICS).contains(&n) {
+            return Err(BadInput(format!(
+                "--harmonics {n}: expected an integer from 1 to {MAX_HARMONICS}"
+            )));
+        }
+        if points <= 2 * n {
+            return Err(BadInput(format!(
+                "--harmonics {n}: analysis.azimuth_points = {points} cannot resolve {n} \
+                 harmonics; expected more than 2 x harmonics = {} points (raise it with \
+                 --set analysis.azimuth_points=...)",
+                2 * n
+            )));
+        }
+        options.harmonics = n;
+    }
+    Ok(options)
+}
+
+/// Everything the command computes.
+struct Results {
+    r: HarmonicResponse,
+    mu: f64,
+    inflow_model: InflowModel,
+    elapsed: f64,
+    damped: Vec<DampedMode>,
+    /// Transfer function: ω (rad/s) and |H(ω)| / |H(0)| of u_z at 75 % radius.
+    transfer: (Vec<f64>, Vec<f64>),
+    warnings: Vec<String>,
+}
+
+fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
+    let options = options(case, harmonics)?;
+    let airfoils = liftprop::airfoil::load(case)?;
+    let model = BeamModel::from_case(case);
+    let state = liftprop::steady::elastic(
+        case,
+        &airfoils,
+        &model,
+        liftprop::steady::ElasticOptions::default(),
+    )?;
+    let modes = liftprop::modal::natural_modes_about(
+        &model,
+        state.structure.clone(),
+        MODE_COUNT.min(model.dofs()),
+    )?;
+    let t = std::time::Instant::now();
+    let r = harmonic::solve(case, &airfoils, &model, &state, &modes.modes, options)?;
+    let elapsed = t.elapsed().as_secs_f64();
+
+    // The damped aeroelastic modes of the same system.
+    let omega = case.operating.omega;
+    let d = harmonic::node_derivatives(&r.sections, case.operating.rho);
+    let system = DynamicSystem::of_model(
+        &model,
+        model.mass(),
+        model.stiffness_about(&state.structure),
+        harmonic::aero_stiffness(&model, &d),
+        harmonic::aero_damping(&model, &d),
+        r.rayleigh,
+    );
+    let damped = harmonic::aeroelastic_modes(&system, &modes.modes, omega)?;
+
+    // |H(ω)| of u_z at 75 % radius for the 1P load pattern, normalised at ω = 0.
+    let n = r.orders.len();
+    let top = (n + 1) as f64 * omega;
+    let omegas: Vec<f64> = (0..TRANSFER_POINTS)
+        .map(|k| top * k as f64 / (TRANSFER_POINTS - 1) as f64)
+        .collect();
+    let probe = harmonic::displacement_probe(&model, 0.75 * case.rotor.radius, 2);
+    let h = harmonic::transfer(&system, &r.loads[0], &omegas, &probe)?;
+    let h0 = h.first().map_or(0.0, |z| z.norm());
+    let magnitude: Vec<f64> = h
+        .iter()
+        .map(|z| if h0 > 0.0 { z.norm() / h0 } else { f64::NAN })
+        .collect();
+
+    let mut warnings: Vec<String> = state
+        .aero
+        .warnings
+        .iter()
+        .map(|w| format!("steady state: {w}"))
+        .collect();
+    warnings.extend(r.warnings.iter().cloned());
+    for m in damped.iter().filter(|m| m.damping_ratio < 0.0) {
+        warnings.push(format!(
+            "UNSTABLE aeroelastic mode {} ({}, {:.2} Hz, {:.3} per rev, damping ratio {:.4}): \
+             the harmonic result is meaningless",
+            m.index, m.kind, m.frequency_hz, m.per_rev, m.damping_ratio
+        ));
+    }
+    Ok(Results {
+        mu: state.aero.mu,
+        inflow_model: options.inflow,
+        r,
+        elapsed,
+        damped,
+        transfer: (omegas, magnitude),
+        warnings,
+    })
+}
+
+pub fn run(case: &Case, harmonics: Option<usize>, as_json: bool) -> anyhow::Result<()> {
+    if case.operating.omega <= 0.0 {
+        return Err(BadInput(
+            "harmonic needs rotation: operating.omega is 0 (the excitation is at multiples \
+             of the rotor speed)"
+                .into(),
+        )
+        .into());
+    }
+    let res = compute(case, harmonics)?;
+    for w in &res.warnings {
+        eprintln!("warning: {w}");
+    }
+    if as_json {
+        println!("{}", serde_json::to_string_pretty(&to_json(case, &res))?);
+    } else {
+        print_tables(case, &res);
+    }
+    Ok(())
+}
+
+/// Amplitudes |x̂_i|.
+fn amplitudes(h: &Harmonics) -> Vec<f64> {
+    h.amplitudes.iter().map(|a| a.norm()).collect()
+}
+
+/// Phases arg x̂_i in degrees: x = mean + Σ |x̂_i| cos(iΨ + phase_i).
+fn phases_deg(h: &Harmonics) -> Vec<f64> {
+    h.amplitudes.iter().map(|a| a.arg().to_degrees()).collect()
+}
+
+/// `{mean, amplitude, phase_deg}` of a periodic signal.
+fn signal(h: &Harmonics) -> Value {
+    json!({
+        "mean": h.mean,
+        "amplitude": amplitudes(h),
+        "phase_deg": phases_deg(h),
+    })
+}
+
+/// `{mean, amplitude, phase_deg, alternating}` of a periodic load.
+fn load_signal(h: &Harmonics) -> Value {
+    let mut v = signal(h);
+    v["alternating"] = json!(h.alternating());
+    v
+}
+
+/// u_z, u_y, θ_x of the six DOFs.
+fn dofs(d: &[Harmonics; 6]) -> Value {
+    json!({
+        "u_z": signal(&d[2]),
+        "u_y": signal(&d[1]),
+        "theta_x": signal(&d[3]),
+    })
+}
+
+fn to_json(case: &Case, res: &Results) -> Value {
+    let r = &res.r;
+    let mut root = serde_json::Map::new();
+    for (name, _, c, _) in ROOT_LOADS {
+        root.insert(name.to_string(), load_signal(&r.root[c]));
+    }
+    let xyz = |h: &[Harmonics; 3]| {
+        json!({
+            "x": signal(&h[0]),
+            "y": signal(&h[1]),
+            "z": signal(&h[2]),
+        })
+    };
+    let hub_orders: Vec<usize> = (1..=r.hub.force[0].amplitudes.len()).collect();
+    let span: Vec<Value> = r
+        .nodes
+        .iter()
+        .map(|x| {
+            json!({
+                "s": x.s,
+                "u_z": signal(&x.displacement[2]),
+                "flap_bending": load_signal(&x.internal[4]),
+                "lag_bending": load_signal(&x.internal[5]),
+                "torque": load_signal(&x.internal[3]),
+            })
+        })
+        .collect();
+    let damped: Vec<Value> = res
+        .damped
+        .iter()
+        .map(|m| {
+            json!({
+                "index": m.index,
+                "frequency_hz": m.frequency_hz,
+                "damped_frequency_hz": m.damped_frequency_hz,
+                "per_rev": m.per_rev,
+                "damping_ratio": m.damping_ratio,
+                "kind": m.kind,
+                "unstable": m.damping_ratio < 0.0,
+            })
+        })
+        .collect();
+    let (omegas, magnitude) = &res.transfer;
+    let per_rev: Vec<f64> = omegas.iter().map(|w| w / r.omega).collect();
+    let e = &r.estimate;
+    let induced = &r.inflow.induced;
+    json!({
+        "name": case.name,
+        "omega": r.omega,
+        "rpm": r.omega * 30.0 / std::f64::consts::PI,
+        "mu": res.mu,
+        "inflow_model": inflow_name(res.inflow_model),
+        "kx": induced.kx,
+        "ky": induced.ky,
+        "wake_skew_deg": induced.wake_skew.to_degrees(),
+        "harmonics": r.orders,
+        "rayleigh": {"alpha": r.rayleigh.alpha, "beta": r.rayleigh.beta},
+        "tip": dofs(&r.tip),
+        "r75": dofs(&r.r75),
+        "def75": signal(&r.def75),
+        "magnification_1p": r.magnification_1p,
+        "estimate_45": {
+            "def75": e.def75,
+            "magnification": e.magnification,
+            "u_z_steady_m": e.u_z_steady,
+            "u_z_estimate_m": e.u_z,
+            "u_z_harmonic_m": e.u_z_harmonic,
+        },
+        "root_loads": root,
+        "hub_loads": {
+            "harmonics": hub_orders,
+            "force": xyz(&r.hub.force),
+            "moment": xyz(&r.hub.moment),
+        },
+        "span": span,
+        "damped_modes": damped,
+        "transfer": {
+            "omega_rad_s": omegas,
+            "per_rev": per_rev,
+            "u_z_r75": magnitude,
+        },
+        "warnings": res.warnings,
+        "elapsed_s": res.elapsed,
+    })
+}
+
+/// A phase in degrees for a table cell ("-" for a vanishing amplitude).
+fn phase_cell(h: &Harmonics, i: usize) -> String {
+    let a = h.amplitudes[i];
+    if a.norm() > 0.0 {
+        format!("{:.1}", a.arg().to_degrees())
+    } else {
+        "-".into()
+    }
+}
+
+fn print_tables(case: &Case, res: &Results) {
+    let r = &res.r;
+    let n = r.orders.len();
+    let induced = &r.inflow.induced;
+    println!(
+        "harmonic response (paper §4.2–4.4) about the steady aeroelastic state, 1P..{n}P: \
+         Ω = {} rad/s ({:.1} rpm), μ = {:.4}, inflow model {} (k_x = {:.3}, k_y = {:.3}, \
+         wake skew X = {:.1}°)",
+        r.omega,
+        r.omega * 30.0 / std::f64::consts::PI,
+        res.mu,
+        inflow_name(res.inflow_model),
+        induced.kx,
+        induced.ky,
+        induced.wake_skew.to_degrees()
+    );
+    println!(
+        "{}: Rayleigh damping α = {:.4} 1/s, β = {:.3e} s; x(Ψ) = mean + Σ amplitude·cos(iΨ + phase)",
+        case.name, r.rayleigh.alpha, r.rayleigh.beta
+    );
+    println!();
+
+    // Displacements per harmonic.
+    let mm = |x: f64| format!("{:.3}", 1e3 * x);
+    let mut t = Table::new(
+        &[
+            "harmonic",
+            "tip u_z [mm]",
+            "phase [°]",
+            "tip u_y [mm]",
+            "phase [°]",
+            "tip θ_x [°]",
+            "phase [°]",
+            "r75 u_z [mm]",
+            "phase [°]",
+        ],
+        &[true; 9],
+    );
+    t.row(vec![
+        "mean".into(),
+        mm(r.tip[2].mean),
+        String::new(),
+        mm(r.tip[1].mean),
+        String::new(),
+        format!("{:.4}", r.tip[3].mean.to_degrees()),
+        String::new(),
+        mm(r.r75[2].mean),
+        String::new(),
+    ]);
+    for (k, &i) in r.orders.iter().enumerate() {
+        t.row(vec![
+            format!("{i}P"),
+            mm(r.tip[2].amplitudes[k].norm()),
+            phase_cell(&r.tip[2], k),
+            mm(r.tip[1].amplitudes[k].norm()),
+            phase_cell(&r.tip[1], k),
+            format!("{:.4}", r.tip[3].amplitudes[k].norm().to_degrees()),
+            phase_cell(&r.tip[3], k),
+            mm(r.r75[2].amplitudes[k].norm()),
+            phase_cell(&r.r75[2], k),
+        ]);
+    }
+    print!("{}", t.render());
+    println!();
+
+    // DEF₇₅, magnification, estimate (45).
+    let def1 = r.def75.amplitudes.first().map_or(0.0, |a| a.norm());
+    println!(
+        "DEF₇₅ (44): mean {:.4}, 1P amplitude {:.4} (phase {}°)",
+        r.def75.mean,
+        def1,
+        phase_cell(&r.def75, 0)
+    );
+    println!(
+        "1P dynamic magnification of u_z at 75 % radius: H(Ω)₇₅ = {:.3}",
+        r.magnification_1p
+    );
+    let e = &r.estimate;
+    println!(
+        "estimate (45): u_z,75 ≈ DEF·H·u_z,std = {:.4} · {:.3} · {:.3} mm = {:.3} mm \
+         (full harmonic solution: {:.3} mm)",
+        e.def75,
+        e.magnification,
+        1e3 * e.u_z_steady.abs(),
+        1e3 * e.u_z,
+        1e3 * e.u_z_harmonic
+    );
+    let (omegas, magnitude) = &res.transfer;
+    if let Some((k, peak)) = magnitude
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| m.is_finite())
+        .max_by(|a, b| a.1.total_cmp(b.1))
+    {
+        println!(
+            "transfer function |H(ω)|/|H(0)| of u_z,75 for the 1P load, 0..{}P: peak {:.3} at \
+             {:.3} per rev ({:.2} Hz)",
+            n + 1,
+            peak,
+            omegas[k] / r.omega,
+            omegas[k] / std::f64::consts::TAU
+        );
+    }
+    println!();
+
+    // Root loads.
+    let mut header: Vec<String> = ["root load (rotating frame)", "unit", "mean", "alternating"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    header.extend(r.orders.iter().map(|i| format!("{i}P")));
+    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let mut numeric = vec![true; hdr.len()];
+    numeric[0] = false;
+    numeric[1] = false;
+    let mut t = Table::new(&hdr, &numeric);
+    for (_, label, c, unit) in ROOT_LOADS {
+        let h = &r.root[c];
+        let mut row = vec![
+            label.to_string(),
+            unit.to_string(),
+            format!("{:.2}", h.mean),
+            format!("{:.2}", h.alternating()),
+        ];
+        row.extend(h.amplitudes.iter().map(|a| format!("{:.2}", a.norm())));
+        t.row(row);
+    }
+    print!("{}", t.render());
+    println!();
+
+    // Hub loads.
+    let orders = r.hub.force[0].amplitudes.len();
+    let mut header: Vec<String> = [
+        format!("hub load ({} blades, fixed frame)", case.rotor.blades),
+        "unit".into(),
+        "mean".into(),
+    ]
+    .into();
+    header.extend((1..=orders).map(|i| format!("{i}P")));
+    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let mut numeric = vec![true; hdr.len()];
+    numeric[0] = false;
+    numeric[1] = false;
+    let mut t = Table::new(&hdr, &numeric);
+    let rows = [
+        ("force F_x", &r.hub.force[0], "N"),
+        ("force F_y", &r.hub.force[1], "N"),
+        ("force F_z (thrust)", &r.hub.force[2], "N"),
+        ("moment M_x", &r.hub.moment[0], "N m"),
+        ("moment M_y", &r.hub.moment[1], "N m"),
+        ("moment M_z", &r.hub.moment[2], "N m"),
+    ];
+    for (label, h, unit) in rows {
+        let mut row = vec![
+            label.to_string(),
+            unit.to_string(),
+            format!("{:.2}", h.mean),
+        ];
+        row.extend(h.amplitudes.iter().map(|a| format!("{:.2}", a.norm())));
+        t.row(row);
+    }
+    print!("{}", t.render());
+    println!();
+
+    // Damped aeroelastic modes.
+    println!("damped aeroelastic modes (M, C_R + C_AE, K_std + K_AE in the natural modes):");
+    let mut t = Table::new(
+        &[
+            "mode",
+            "f [Hz]",
+            "f_d [Hz]",
+            "per rev",
+            "damping ratio",
+            "kind",
+            "",
+        ],
+        &[true, true, true, true, true, false, false],
+    );
+    for m in &res.damped {
+        t.row(vec![
+            m.index.to_string(),
+            format!("{:.2}", m.frequency_hz),
+            format!("{:.2}", m.damped_frequency_hz),
+            format!("{:.3}", m.per_rev),
+            format!("{:.4}", m.damping_ratio),
+            m.kind.to_string(),
+            if m.damping_ratio < 0.0 {
+                "UNSTABLE".into()
+            } else {
+                String::new()
+            },
+        ]);
+    }
+    print!("{}", t.render());
+    println!();
+    println!("harmonic solution in {:.3} s", res.elapsed);
+    if !res.warnings.is_empty() {
+        println!("{} warning(s) on stderr", res.warnings.len());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn harmonics_flag_is_checked() {
+        let case = Case::example(&[]).unwrap();
+        assert_eq!(options(&case, None).unwrap().harmonics, 5);
+        assert_eq!(options(&case, Some(3)).unwrap().harmonics, 3);
+        for bad in [0, 36, 51] {
+            let e = options(&case, Some(bad)).unwrap_err();
+            assert!(e.0.contains("--harmonics"), "{}", e.0);
+        }
+        assert!(options(&case, Some(35)).is_ok());
+    }
+}
