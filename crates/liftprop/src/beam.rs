@@ -166,6 +166,17 @@ pub struct BeamModel {
     /// Element matrices that do not depend on the state, blade frame,
     /// integrated once when the model is built.
     cache: Vec<ElementCache>,
+    /// The state-independent matrices assembled once: K_L, K_SP and K_PM per
+    /// unit Ω², M (every analysis starts from them).
+    assembled: Assembled,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Assembled {
+    linear: BandMatrix<f64>,
+    spin: BandMatrix<f64>,
+    propeller: BandMatrix<f64>,
+    mass: BandMatrix<f64>,
 }
 
 /// State-independent element matrices in the blade frame.
@@ -791,11 +802,24 @@ impl BeamModel {
                 }
             })
             .collect();
+        let empty = BandMatrix::zeros(0, 0, 0);
         let mut model = BeamModel {
             nodes,
             node_s,
             elements,
             cache,
+            assembled: Assembled {
+                linear: empty.clone(),
+                spin: empty.clone(),
+                propeller: empty.clone(),
+                mass: empty,
+            },
+        };
+        model.assembled = Assembled {
+            linear: model.assemble(|e, _| model.cache[e].k_linear),
+            spin: model.assemble(|e, _| model.cache[e].k_spin),
+            propeller: model.assemble(|e, _| model.cache[e].k_propeller),
+            mass: model.assemble(|e, _| model.cache[e].mass),
         };
         for e in 0..model.elements.len() {
             let (sa, sb) = (model.node_s[e], model.node_s[e + 1]);
@@ -873,12 +897,12 @@ impl BeamModel {
 
     /// Linear stiffness K_L (blade frame, free DOFs).
     pub fn linear_stiffness(&self) -> BandMatrix<f64> {
-        self.assemble(|e, _| self.cache[e].k_linear)
+        self.assembled.linear.clone()
     }
 
     /// Consistent mass matrix M.
     pub fn mass(&self) -> BandMatrix<f64> {
-        self.assemble(|e, _| self.cache[e].mass)
+        self.assembled.mass.clone()
     }
 
     /// Geometric stiffness K_G for an axial force distribution.
@@ -911,23 +935,25 @@ impl BeamModel {
 
     /// Spin softening K_SP at rotor speed `omega` (rad/s).
     pub fn spin_softening(&self, omega: f64) -> BandMatrix<f64> {
-        let w2 = omega * omega;
-        self.assemble(|e, _| Self::scaled_sum(&[(w2, &self.cache[e].k_spin)]))
+        let mut k = self.empty();
+        k.add_scaled(&self.assembled.spin, omega * omega);
+        k
     }
 
     /// Centrifugal stiffness of the section rotations (propeller moment) at `omega`.
     pub fn propeller_moment_stiffness(&self, omega: f64) -> BandMatrix<f64> {
-        let w2 = omega * omega;
-        self.assemble(|e, _| Self::scaled_sum(&[(w2, &self.cache[e].k_propeller)]))
+        let mut k = self.empty();
+        k.add_scaled(&self.assembled.propeller, omega * omega);
+        k
     }
 
     /// K_L + K_SP(Ω) + K_PM(Ω): the stiffness before the axial-force term.
     pub fn rotating_stiffness(&self, omega: f64) -> BandMatrix<f64> {
         let w2 = omega * omega;
-        self.assemble(|e, _| {
-            let c = &self.cache[e];
-            Self::scaled_sum(&[(1.0, &c.k_linear), (w2, &c.k_spin), (w2, &c.k_propeller)])
-        })
+        let mut k = self.assembled.linear.clone();
+        k.add_scaled(&self.assembled.spin, w2);
+        k.add_scaled(&self.assembled.propeller, w2);
+        k
     }
 
     /// Centrifugal load vector F_CF at `omega` (free DOFs, blade frame), N and N m.

@@ -395,7 +395,13 @@ pub fn wind_angle_harmonics(
         .map(|&r| {
             for (x, e) in samples.iter_mut().zip(&grid) {
                 let f = inflow.at_trig(r, e.im, e.re);
-                *x = f.u_p.atan2(f.u_t);
+                // atan of the ratio where U_T > 0 (cheaper than atan2; the
+                // same value), atan2 in the reverse-flow region.
+                *x = if f.u_t > 0.0 {
+                    (f.u_p / f.u_t).atan()
+                } else {
+                    f.u_p.atan2(f.u_t)
+                };
             }
             fft.harmonics(&samples, harmonics)
         })
