@@ -3,7 +3,7 @@
 
 use liftprop::beam::BeamModel;
 use liftprop::case::Case;
-use liftprop::harmonic::{self, DampedMode, DynamicSystem, HarmonicOptions, HarmonicResponse};
+use liftprop::harmonic::{self, DampedMode, HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::{Harmonics, InflowModel};
 use serde_json::{Value, json};
 
@@ -28,16 +28,6 @@ const ROOT_LOADS: [(&str, &str, usize, &str); 6] = [
     ("flap_shear", "flap shear F_z", 2, "N"),
     ("lag_shear", "lag shear F_y", 1, "N"),
 ];
-
-/// The name of an inflow model as written in the case file.
-fn inflow_name(m: InflowModel) -> &'static str {
-    match m {
-        InflowModel::Drees => "drees",
-        InflowModel::Coleman => "coleman",
-        InflowModel::WhiteBlake => "white-blake",
-        InflowModel::PittPeters => "pitt-peters",
-    }
-}
 
 /// The options of the case with the `--harmonics` override, checked.
 fn options(case: &Case, harmonics: Option<usize>) -> Result<HarmonicOptions, BadInput> {
@@ -95,16 +85,8 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
 
     // The damped aeroelastic modes of the same system.
     let omega = case.operating.omega;
-    let d = harmonic::node_derivatives(&r.sections, case.operating.rho);
-    let system = DynamicSystem::of_model(
-        &model,
-        model.mass(),
-        model.stiffness_about(&state.structure),
-        harmonic::aero_stiffness(&model, &d),
-        harmonic::aero_damping(&model, &d),
-        r.rayleigh,
-    );
-    let damped = harmonic::aeroelastic_modes(&system, &modes.modes, omega)?;
+    let system = &r.system;
+    let damped = harmonic::aeroelastic_modes(system, &modes.modes, omega)?;
 
     // |H(ω)| of u_z at 75 % radius for the 1P load pattern, normalised at ω = 0.
     let n = r.orders.len();
@@ -113,7 +95,7 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
         .map(|k| top * k as f64 / (TRANSFER_POINTS - 1) as f64)
         .collect();
     let probe = harmonic::displacement_probe(&model, 0.75 * case.rotor.radius, 2);
-    let h = harmonic::transfer(&system, &r.loads[0], &omegas, &probe)?;
+    let h = harmonic::transfer(system, &r.loads[0], &omegas, &probe)?;
     let h0 = h.first().map_or(0.0, |z| z.norm());
     let magnitude: Vec<f64> = h
         .iter()
@@ -252,7 +234,7 @@ fn to_json(case: &Case, res: &Results) -> Value {
         "omega": r.omega,
         "rpm": r.omega * 30.0 / std::f64::consts::PI,
         "mu": res.mu,
-        "inflow_model": inflow_name(res.inflow_model),
+        "inflow_model": res.inflow_model.name(),
         "kx": induced.kx,
         "ky": induced.ky,
         "wake_skew_deg": induced.wake_skew.to_degrees(),
@@ -308,7 +290,7 @@ fn print_tables(case: &Case, res: &Results) {
         r.omega,
         r.omega * 30.0 / std::f64::consts::PI,
         res.mu,
-        inflow_name(res.inflow_model),
+        res.inflow_model.name(),
         induced.kx,
         induced.ky,
         induced.wake_skew.to_degrees()

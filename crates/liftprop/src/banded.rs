@@ -96,25 +96,6 @@ pub struct BandMatrix<T> {
 }
 
 impl BandMatrix<Complex64> {
-    /// Σ c_k A_k of real band matrices with complex factors, all of the same
-    /// band structure.
-    pub fn complex_combination(terms: &[(Complex64, &BandMatrix<f64>)]) -> BandMatrix<Complex64> {
-        let Some((_, first)) = terms.first() else {
-            return BandMatrix::zeros(0, 0, 0);
-        };
-        let mut out = BandMatrix::<Complex64>::zeros(first.n, first.kl, first.ku);
-        for (c, a) in terms {
-            assert!(
-                a.n == first.n && a.kl == first.kl && a.ku == first.ku,
-                "band structures differ"
-            );
-            for (o, &x) in out.ab.iter_mut().zip(&a.ab) {
-                *o += c * x;
-            }
-        }
-        out
-    }
-
     /// The dynamic stiffness K − ω²M + jωC (9) of real band matrices of the
     /// same band structure, in one pass (two real multiply-adds per entry).
     pub fn dynamic(

@@ -539,6 +539,9 @@ pub struct HarmonicResponse {
     pub sections: Vec<SectionReference>,
     /// The external load vectors F̂_i (free DOFs), per harmonic.
     pub loads: Vec<Vec<Complex64>>,
+    /// The linear system the amplitudes solve (for transfer functions and
+    /// the damped aeroelastic modes).
+    pub system: DynamicSystem,
     /// Things the user must know.
     pub warnings: Vec<String>,
 }
@@ -787,6 +790,7 @@ pub fn solve(
         estimate,
         sections: references,
         loads,
+        system,
         warnings,
     })
 }

@@ -83,6 +83,18 @@ pub enum InflowModel {
     PittPeters,
 }
 
+impl InflowModel {
+    /// The model's name as the case file writes it (`analysis.inflow_model`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            InflowModel::Drees => "drees",
+            InflowModel::Coleman => "coleman",
+            InflowModel::WhiteBlake => "white-blake",
+            InflowModel::PittPeters => "pitt-peters",
+        }
+    }
+}
+
 /// A linear induced inflow (25).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearInflow {
