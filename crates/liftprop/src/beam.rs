@@ -917,8 +917,13 @@ impl BeamModel {
             for (a, ia) in map.iter().enumerate() {
                 let Some(i) = *ia else { continue };
                 for (b, ib) in map.iter().enumerate() {
+                    let (g0, g1, g2) = (g[0][a][b], g[1][a][b], g[2][a][b]);
+                    // Most entries of K_G vanish (no axial, few coupling terms).
+                    if g0 == 0.0 && g1 == 0.0 && g2 == 0.0 {
+                        continue;
+                    }
                     if let Some(j) = *ib {
-                        k.add(i, j, n0 * g[0][a][b] + n1 * g[1][a][b] + n2 * g[2][a][b]);
+                        k.add(i, j, n0 * g0 + n1 * g1 + n2 * g2);
                     }
                 }
             }

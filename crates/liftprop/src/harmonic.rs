@@ -274,10 +274,29 @@ pub fn reference_at(
     state: &SteadyElastic,
     s: f64,
 ) -> SectionReference {
+    reference_of(
+        case,
+        airfoils,
+        model,
+        &state.structure.u,
+        state.aero.lambda0,
+        s,
+    )
+}
+
+/// The section state at `s` (m) for the displacements `u` and the inflow
+/// ratio λ₀ (28).
+pub(crate) fn reference_of(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    u: &[f64],
+    lambda0: f64,
+    s: f64,
+) -> SectionReference {
     let op = &case.operating;
     let rot = &case.rotor;
     let (_, _, chord, pitch, af) = steady::section_at(case, s, 0.0);
-    let u = &state.structure.u;
     SectionReference::new(
         &airfoils[af],
         &steady::air_of(case),
@@ -288,7 +307,7 @@ pub fn reference_at(
         steady::nodal_at(model, u, 3, s),
         steady::flap_slope(case, model, u, s),
         op.omega * s,
-        op.v_inf * op.alpha_h.sin() + state.aero.lambda0 * op.omega * rot.radius,
+        op.v_inf * op.alpha_h.sin() + lambda0 * op.omega * rot.radius,
         (rot.blades, rot.hub_radius, rot.radius),
     )
 }

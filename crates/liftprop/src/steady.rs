@@ -307,6 +307,138 @@ fn solve(
     guess: Option<f64>,
     details: bool,
 ) -> Result<SteadyAero, SteadyError> {
+    solve_inflow(
+        case,
+        geometry,
+        airfoils,
+        Inflow::Solve {
+            guess,
+            tolerance: 1e-13,
+        },
+        details,
+    )
+}
+
+/// The chord-Newton solution of (28) of [`Inflow::Chord`]: `None` when the
+/// mode is another one or the steps do not converge within a few evaluations.
+fn chord_inflow(
+    case: &Case,
+    geometry: &[Geometry],
+    airfoils: &[AirfoilModel],
+    mode: Inflow,
+    norm: f64,
+    mu: f64,
+    mu_z: f64,
+) -> Option<(Evaluation, f64, usize)> {
+    let Inflow::Chord {
+        start,
+        slope,
+        tolerance,
+    } = mode
+    else {
+        return None;
+    };
+    if norm <= 0.0 {
+        return None;
+    }
+    let g_at = |l: f64| {
+        let ev = evaluate(case, geometry, airfoils, l);
+        let g = l - ev.thrust / norm / (2.0 * (mu * mu + (mu_z + l) * (mu_z + l)).sqrt());
+        (ev, g)
+    };
+    // Secant steps; the first with the given slope, or a finite difference.
+    let mut l = start;
+    let (mut ev, mut g) = g_at(l);
+    let mut evaluations = 1;
+    let mut slope = match slope {
+        Some(d) => d,
+        None => {
+            let h = 1e-4 * l.abs().max(1e-6);
+            let (_, gh) = g_at(l + h);
+            evaluations += 1;
+            (gh - g) / h
+        }
+    };
+    while evaluations <= 12 {
+        if g.abs() <= tolerance.max(1e-13) * l.abs().max(1e-12) {
+            return Some((ev, l, evaluations));
+        }
+        if !(slope.is_finite() && slope > 0.0) {
+            return None;
+        }
+        let next = l - g / slope;
+        if !(next.is_finite() && mu_z + next > 0.0) {
+            return None;
+        }
+        let (e, gn) = g_at(next);
+        evaluations += 1;
+        if next != l {
+            slope = (gn - g) / (next - l);
+        }
+        (l, ev, g) = (next, e, gn);
+    }
+    None
+}
+
+/// dg/dλ of the residual g(λ) = λ − c_T(λ)/(2√(μ² + (μ_z + λ)²)) of (28) at
+/// the λ₀ of a solution `aero` of the geometry (forward difference: one
+/// blade element evaluation; g is smooth and nearly linear in λ).
+fn inflow_slope(
+    case: &Case,
+    geometry: &[Geometry],
+    airfoils: &[AirfoilModel],
+    aero: &SteadyAero,
+) -> f64 {
+    let op = &case.operating;
+    let tip = op.omega * case.rotor.radius;
+    let norm = op.rho * std::f64::consts::PI * case.rotor.radius.powi(2) * tip * tip;
+    let g = |l: f64| {
+        let ct = evaluate(case, geometry, airfoils, l).thrust / norm;
+        l - ct / (2.0 * (aero.mu * aero.mu + (aero.mu_z + l) * (aero.mu_z + l)).sqrt())
+    };
+    let l = aero.lambda0;
+    let g0 = l - aero.ct / (2.0 * (aero.mu * aero.mu + (aero.mu_z + l) * (aero.mu_z + l)).sqrt());
+    let h = 1e-5 * l.abs().max(1e-6);
+    (g(l + h) - g0) / h
+}
+
+/// How the uniform inflow λ₀ of a blade element solution is found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Inflow {
+    /// Solved from (28) (Brent, to the absolute tolerance on λ₀), near the
+    /// guess if given.
+    Solve {
+        /// A λ₀ near the root.
+        guess: Option<f64>,
+        /// Absolute tolerance on λ₀.
+        tolerance: f64,
+    },
+    /// Solved by secant steps on g(λ) (monotone, dg/dλ > 1 on the branch of
+    /// positive thrust) from a start near the root: a few blade element
+    /// evaluations where Brent needs about nine; Brent if that does not
+    /// converge quickly or leaves the branch.
+    Chord {
+        /// Start value of λ₀.
+        start: f64,
+        /// dg/dλ of the residual g of (28) at the start, if known (else a
+        /// finite difference); later steps are secant steps.
+        slope: Option<f64>,
+        /// Converged when |g| ≤ tolerance · λ₀ (at least 1e-13).
+        tolerance: f64,
+    },
+}
+
+fn solve_inflow(
+    case: &Case,
+    geometry: Vec<Geometry>,
+    airfoils: &[AirfoilModel],
+    inflow_mode: Inflow,
+    details: bool,
+) -> Result<SteadyAero, SteadyError> {
+    let (guess, tolerance) = match inflow_mode {
+        Inflow::Solve { guess, tolerance } => (guess, tolerance),
+        Inflow::Chord { start: l, .. } => (Some(l), 1e-13),
+    };
     let op = &case.operating;
     let rot = &case.rotor;
     if op.omega <= 0.0 {
@@ -321,6 +453,11 @@ fn solve(
     let mut last_residual = f64::NAN;
     let (ev, lambda0, iterations) = if op.rho == 0.0 {
         (evaluate(case, &geometry, airfoils, 0.0), 0.0, 0)
+    } else if let (Some((ev, l, it)), SteadyInflow::Uniform) = (
+        chord_inflow(case, &geometry, airfoils, inflow_mode, norm, mu, mu_z),
+        case.analysis.steady_inflow,
+    ) {
+        (ev, l, it)
     } else if case.analysis.steady_inflow == SteadyInflow::Bemt {
         let (u_p, it) = bemt_inflow(case, &geometry, airfoils)?;
         let ev = evaluate_with(case, &geometry, airfoils, &u_p);
@@ -363,7 +500,7 @@ fn solve(
             }
             (bottom, top)
         };
-        let (l, it) = match brent(&mut residual, a, b, 1e-13, 200) {
+        let (l, it) = match brent(&mut residual, a, b, tolerance, 200) {
             Some(x) => x,
             None => {
                 return Err(SteadyError::Inflow {
@@ -404,7 +541,11 @@ fn solve(
             cl_alpha: f.coefficients.cl_alpha,
             alpha_zero: if details {
                 airfoils[af]
-                    .zero_lift_angle(f.reynolds, f.mach)
+                    .zero_lift_angle_from(
+                        f.reynolds,
+                        f.mach,
+                        f.alpha - f.coefficients.cl / f.coefficients.cl_alpha,
+                    )
                     .unwrap_or(f64::NAN)
             } else {
                 f64::NAN
@@ -468,8 +609,11 @@ fn solve(
 /// Settings of the aeroelastic iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElasticOptions {
-    /// Converged when the relative displacement change ‖Δu‖/‖u‖ and the
-    /// relative thrust change are both below this.
+    /// Converged when the remaining relative error of the displacements and
+    /// of the thrust are both estimated below this: the last relative change
+    /// ‖Δu‖/‖u‖ (and |ΔT|/T) itself, or, while the iteration contracts by a
+    /// factor q < ½ per step, the a-posteriori bound q/(1 − q) times it of a
+    /// linearly converging fixed point.
     pub tolerance: f64,
     /// Give up after this many aero ⇄ structure iterations.
     pub max_iterations: usize,
@@ -725,20 +869,47 @@ pub fn elastic(
             .map(|&(r, dr, c, th, af)| (r, dr, c, th + nodal_at(model, u, 3, r), af))
             .collect()
     };
+    // λ₀ of every iteration by chord-Newton steps from the last one, with
+    // the slope of (28)'s residual taken once at the first state.
+    let uniform = case.analysis.steady_inflow == SteadyInflow::Uniform && case.operating.rho > 0.0;
+    let mut slope: Option<f64> = None;
+    let (mut last_residual, mut last_thrust_change) = (f64::INFINITY, f64::INFINITY);
     for it in 1..=options.max_iterations {
-        let aero = solve(case, twisted(&state.u), airfoils, last_lambda, false)?;
+        let geometry = twisted(&state.u);
+        // While the deformation is still far from converged, λ₀ need not be
+        // exact: to a fraction of the last relative change.
+        let mode = match (slope, last_lambda) {
+            (Some(d), Some(l)) => Inflow::Chord {
+                start: l,
+                slope: Some(d),
+                tolerance: 1e-4 * residual.min(1.0),
+            },
+            // The first state: λ₀ to 1e-6 (refined by the later steps),
+            // from a typical value.
+            _ => Inflow::Chord {
+                start: 0.03,
+                slope: None,
+                tolerance: 1e-6,
+            },
+        };
+        let aero = solve_inflow(case, geometry.clone(), airfoils, mode, false)?;
+        if uniform && slope.is_none() {
+            slope = Some(inflow_slope(case, &geometry, airfoils, &aero));
+        }
         last_lambda = Some(aero.lambda0);
         let loads = load_distribution(case, model, airfoils, &state.u, &aero);
         let f_ae = model.distributed_load_vector_fn(&|s| loads.at(s));
         // The structure's own nonlinearity (K_G of the axial force) is
         // converged inside, starting from the last state's axial force: that
         // takes fewer outer iterations than updating it only here.
-        let next = model.static_equilibrium_prepared(
-            &prepared,
-            Some(&f_ae),
-            StaticOptions::default(),
-            Some(&state.axial),
-        )?;
+        // Inexact inner solves while the outer change is large (as the λ₀
+        // tolerance above); the default tolerance once it is small.
+        let inner = StaticOptions {
+            tolerance: (1e-3 * residual).clamp(StaticOptions::default().tolerance, 1e-6),
+            ..StaticOptions::default()
+        };
+        let next =
+            model.static_equilibrium_prepared(&prepared, Some(&f_ae), inner, Some(&state.axial))?;
         let du: Vec<f64> = next.u.iter().zip(&state.u).map(|(a, b)| a - b).collect();
         residual = norm(&du) / norm(&next.u).max(f64::MIN_POSITIVE);
         // Relative to the thrust, absolute in vacuo (no thrust at all).
@@ -754,11 +925,34 @@ pub fn elastic(
                 ),
             });
         }
-        if residual <= options.tolerance && thrust_change <= options.tolerance {
+        let remaining = |change: f64, previous: f64| {
+            let q = change / previous;
+            if q.is_finite() && q < 0.5 {
+                change * q / (1.0 - q)
+            } else {
+                change
+            }
+        };
+        let converged = remaining(residual, last_residual) <= options.tolerance
+            && remaining(thrust_change, last_thrust_change) <= options.tolerance;
+        last_residual = residual;
+        last_thrust_change = thrust_change;
+        if converged {
             let n = next.u.len();
             // The reported aerodynamics with the section details, for the
             // deformation the loads were computed with.
-            let aero = solve(case, twisted(&state.u), airfoils, last_lambda, true)?;
+            let mode = match (slope, last_lambda) {
+                (Some(d), Some(l)) => Inflow::Chord {
+                    start: l,
+                    slope: Some(d),
+                    tolerance: 0.0,
+                },
+                _ => Inflow::Solve {
+                    guess: last_lambda,
+                    tolerance: 1e-13,
+                },
+            };
+            let aero = solve_inflow(case, twisted(&state.u), airfoils, mode, true)?;
             let nodes = (0..model.nodes().len())
                 .map(|j| {
                     let d = |k| crate::beam::dof_index(j, k).map_or(0.0, |i| next.u[i]);

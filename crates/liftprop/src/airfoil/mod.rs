@@ -404,11 +404,44 @@ impl AirfoilModel {
     /// α = 0 between −20° and 20° (Brent's method on the interpolated polar).
     /// `None` when c_l does not change sign there.
     pub fn zero_lift_angle(&self, re: f64, mach: f64) -> Option<f64> {
+        self.zero_lift_angle_from(re, mach, 0.0)
+    }
+
+    /// As [`Self::zero_lift_angle`], with Newton's method started at `start`
+    /// (rad), e.g. the linear extrapolation α − c_l/c_lα from an operating
+    /// point, which saves evaluations.
+    pub fn zero_lift_angle_from(&self, re: f64, mach: f64, start: f64) -> Option<f64> {
         if let AirfoilModel::Thin { alpha_zero, .. } = self {
             return Some(*alpha_zero);
         }
         let f = |a: f64| self.coefficients(a, re, mach).cl;
         let step = 1f64.to_radians();
+        // Newton's method with the polar's own slope: a few evaluations in
+        // the linear range, accepted when it lands on a sign change within
+        // ±20°.
+        let mut a = if start.is_finite() && start.abs() <= 20.0 * step {
+            start
+        } else {
+            0.0
+        };
+        for _ in 0..8 {
+            let c = self.coefficients(a, re, mach);
+            if c.cl_alpha.is_nan() || c.cl_alpha <= 0.0 {
+                break;
+            }
+            let next = a - c.cl / c.cl_alpha;
+            if (next - a).abs() < 1e-12 {
+                let h = 1e-4;
+                if next.abs() <= 20.0 * step && f(next - h) * f(next + h) <= 0.0 {
+                    return Some(next);
+                }
+                break;
+            }
+            a = next;
+            if a.abs() > 20.0 * step {
+                break;
+            }
+        }
         // Walk outward from 0 on both sides; take the nearest sign change.
         for k in 0..20 {
             for dir in [-1.0, 1.0] {
