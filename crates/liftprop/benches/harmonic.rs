@@ -18,26 +18,46 @@ fn bench(c: &mut Criterion) {
     let state = steady::elastic(&case, &polars, &model, steady::ElasticOptions::default()).unwrap();
     let modes = modal::natural_modes_about(&model, state.structure.clone(), 10).unwrap();
     let options = HarmonicOptions::from_case(&case);
-    c.bench_function("harmonic/response 1..5P, 20 elements, 72 azimuths", |b| {
-        b.iter(|| {
-            harmonic::solve(
-                black_box(&case),
-                &polars,
-                &model,
-                &state,
-                &modes.modes,
-                options,
-            )
-            .unwrap()
-        })
-    });
+    c.bench_function(
+        "harmonic/response 1..5P (amplitudes incl. FFT and assembly), 20 elements",
+        |b| {
+            b.iter(|| {
+                harmonic::response(
+                    black_box(&case),
+                    &polars,
+                    &model,
+                    &state,
+                    &modes.modes,
+                    options,
+                )
+                .unwrap()
+            })
+        },
+    );
+    c.bench_function(
+        "harmonic/complete 1..5P (with loads, hub loads, DEF, magnification, warnings)",
+        |b| {
+            b.iter(|| {
+                harmonic::solve(
+                    black_box(&case),
+                    &polars,
+                    &model,
+                    &state,
+                    &modes.modes,
+                    options,
+                )
+                .unwrap()
+            })
+        },
+    );
     let one = HarmonicOptions {
         harmonics: 1,
         ..options
     };
-    c.bench_function("harmonic/response 1P only", |b| {
+    c.bench_function("harmonic/response 1P only (amplitudes)", |b| {
         b.iter(|| {
-            harmonic::solve(black_box(&case), &polars, &model, &state, &modes.modes, one).unwrap()
+            harmonic::response(black_box(&case), &polars, &model, &state, &modes.modes, one)
+                .unwrap()
         })
     });
     let refs = harmonic::node_references(&case, &polars, &model, &state);

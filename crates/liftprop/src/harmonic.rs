@@ -150,17 +150,11 @@ impl Rayleigh {
 pub struct DynamicSystem {
     /// Mass matrix M.
     pub mass: BandMatrix<f64>,
-    /// Steady tangent stiffness K_std.
-    pub k_std: BandMatrix<f64>,
-    /// Aerodynamic stiffness K_AE (not symmetric).
-    pub k_ae: BandMatrix<f64>,
-    /// Aerodynamic damping C_AE (not symmetric).
-    pub c_ae: BandMatrix<f64>,
     /// Rayleigh coefficients of C_R.
     pub rayleigh: Rayleigh,
-    /// K_std + K_AE.
+    /// K_std + K_AE (K_AE is not symmetric).
     pub stiffness: BandMatrix<f64>,
-    /// C_R + C_AE.
+    /// C_R + C_AE = α M + β K_std + C_AE.
     pub damping: BandMatrix<f64>,
     /// DOF scales S of the equilibrated solves (1 for translations, 1/L for
     /// rotations, L a mean element length): S K_dyn S has entries of one
@@ -170,8 +164,9 @@ pub struct DynamicSystem {
 }
 
 impl DynamicSystem {
-    /// Builds the system from its parts; `length` (m) is the element length
-    /// that scales the rotational DOFs.
+    /// Builds the system from M, K_std, K_AE, C_AE and the Rayleigh
+    /// coefficients; `length` (m) is the element length that scales the
+    /// rotational DOFs.
     pub fn new(
         mass: BandMatrix<f64>,
         k_std: BandMatrix<f64>,
@@ -180,11 +175,11 @@ impl DynamicSystem {
         rayleigh: Rayleigh,
         length: f64,
     ) -> DynamicSystem {
-        let mut stiffness = k_std.clone();
-        stiffness.add_scaled(&k_ae, 1.0);
-        let mut damping = c_ae.clone();
+        let mut damping = c_ae;
         damping.add_scaled(&mass, rayleigh.alpha);
         damping.add_scaled(&k_std, rayleigh.beta);
+        let mut stiffness = k_std;
+        stiffness.add_scaled(&k_ae, 1.0);
         let l = if length > 0.0 { length } else { 1.0 };
         let scale: Vec<f64> = (0..mass.n())
             .map(|i| if i % NODE_DOFS >= 3 { 1.0 / l } else { 1.0 })
@@ -196,9 +191,6 @@ impl DynamicSystem {
         ];
         DynamicSystem {
             mass,
-            k_std,
-            k_ae,
-            c_ae,
             rayleigh,
             stiffness,
             damping,
@@ -648,6 +640,45 @@ pub fn solve(
     modes: &[Mode],
     options: HarmonicOptions,
 ) -> Result<HarmonicResponse, HarmonicError> {
+    let amplitudes = response(case, airfoils, model, state, modes, options)?;
+    evaluate(case, airfoils, model, state, modes, amplitudes)
+}
+
+/// The nodal amplitudes of the harmonic response and what they were solved
+/// from: the paper's harmonic response analysis proper (section references,
+/// K_AE, C_AE, the wind-angle FFT, F̂_i and one solve per harmonic), without
+/// the loads and the other results of [`solve`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Amplitudes {
+    /// The section references at the nodes.
+    pub sections: Vec<SectionReference>,
+    /// Their derivatives (the paper's linearisation).
+    pub derivatives: Vec<SectionDerivatives>,
+    /// The linear system.
+    pub system: DynamicSystem,
+    /// The inflow.
+    pub inflow: RotorInflow,
+    /// The wind angle at each node: mean and harmonics, rad.
+    pub wind_angle: Vec<Harmonics>,
+    /// External node loads (p_x, p_y, p_z, m_x) per harmonic and node.
+    pub node_loads: Vec<Vec<[Complex64; 4]>>,
+    /// External load vectors F̂_i per harmonic.
+    pub loads: Vec<Vec<Complex64>>,
+    /// Nodal amplitudes û_i per harmonic (free DOFs).
+    pub amplitudes: Vec<Vec<Complex64>>,
+    /// Number of azimuth samples used.
+    pub points: usize,
+}
+
+/// The harmonic response proper: nodal amplitudes û_i, i = 1..n (10).
+pub fn response(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    modes: &[Mode],
+    options: HarmonicOptions,
+) -> Result<Amplitudes, HarmonicError> {
     let op = &case.operating;
     let rot = &case.rotor;
     let omega = op.omega;
@@ -687,7 +718,45 @@ pub fn solve(
         loads.push(f);
         node_loads.push(p);
     }
+    Ok(Amplitudes {
+        sections: references,
+        derivatives,
+        system,
+        inflow,
+        wind_angle,
+        node_loads,
+        loads,
+        amplitudes,
+        points,
+    })
+}
 
+/// The results of [`solve`] from the amplitudes of [`response`]: response
+/// over the revolution, internal, root and hub loads, DEF₇₅, magnification,
+/// the estimate (45) and the warnings.
+pub fn evaluate(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    modes: &[Mode],
+    solved: Amplitudes,
+) -> Result<HarmonicResponse, HarmonicError> {
+    let Amplitudes {
+        sections: references,
+        derivatives,
+        system,
+        inflow,
+        wind_angle,
+        node_loads,
+        loads,
+        amplitudes,
+        points,
+    } = solved;
+    let rot = &case.rotor;
+    let omega = case.operating.omega;
+    let n = amplitudes.len();
+    let rayleigh = system.rayleigh;
     // Internal loads: element end forces per harmonic.
     let elements = model.elements().len();
     let k_elements: Vec<_> = (0..elements)
