@@ -931,6 +931,28 @@ impl BeamModel {
         k
     }
 
+    /// K_G(N) u for an axial force distribution, element by element without
+    /// assembling K_G (for repeated internal-force evaluations).
+    pub fn geometric_force(&self, axial: &AxialForce, u: &[f64]) -> Vec<f64> {
+        let mut f = vec![0.0; self.dofs()];
+        for (e, el) in self.elements.iter().enumerate() {
+            let [n0, n1, n2] = axial.coefficients[e];
+            let g = &self.cache[e].k_geometric;
+            let ue = self.element_vector(e, u);
+            for (a, ia) in Self::element_dofs(el).iter().enumerate() {
+                let Some(i) = *ia else { continue };
+                let mut sum = 0.0;
+                for b in 0..12 {
+                    if ue[b] != 0.0 {
+                        sum += (n0 * g[0][a][b] + n1 * g[1][a][b] + n2 * g[2][a][b]) * ue[b];
+                    }
+                }
+                f[i] += sum;
+            }
+        }
+        f
+    }
+
     /// Element geometric stiffness (blade frame) from the cached basis.
     fn element_geometric_stiffness(&self, e: usize, axial: &AxialForce) -> ElementMatrix {
         let [n0, n1, n2] = axial.coefficients[e];

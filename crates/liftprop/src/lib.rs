@@ -24,3 +24,4 @@ pub mod interp;
 pub mod loads;
 pub mod modal;
 pub mod steady;
+pub mod transient;

@@ -1,0 +1,511 @@
+//! The time-marching reference of the paper's section 5.2: the blade
+//! integrated in time over the revolutions of forward flight, independent of
+//! the linearisation of the harmonic method.
+//!
+//! ```text
+//! M ü + C_R u̇ + (K_L + K_SP + K_PM + K_G(N(u))) u = F_CF + F_AE(u, u̇, t)
+//! ```
+//!
+//! - **Integrator**: Newmark's average acceleration (β = ¼, γ = ½:
+//!   unconditionally stable, no numerical damping), each step solved by
+//!   modified Newton iterations with the constant effective stiffness
+//!   K_std + (2/Δt) C_R + (4/Δt²) M factorised once; the internal force is
+//!   that of the steady model, with the geometric stiffness of the current
+//!   axial force N(u).
+//! - **Aerodynamics**: the nonlinear quasi-steady section model
+//!   ([`aero::quasi_steady`]) at every structural node at the instantaneous
+//!   azimuth Ψ = Ωt, with the rotor inflow of the case's linear inflow model
+//!   (Drees by default) and the node's instantaneous velocities, twist, twist
+//!   rate and flap slope; `Aero::Full` reads c_l, c_d, c_m of the polars at
+//!   the instantaneous α, Re and M, `Aero::Linear` uses the harmonic method's
+//!   own approximations ([`aero::Approximations::PAPER`]). The loads are
+//!   carried to the structure as the steady aerodynamic load plus the
+//!   consistent nodal loads (43) of the change of the nodal section loads
+//!   from their steady values, so that the steady state is an exact
+//!   equilibrium of the same discretisation. K_AE and C_AE are not used.
+//! - **Periodic state**: started from the steady state at rest, the oblique
+//!   inflow faded in over the first revolution (a sudden start would leave
+//!   the lightly damped torsion mode ringing for many revolutions); each
+//!   revolution is compared with the one before (tip flap deflection); the run
+//!   ends when the largest change over a revolution falls below the tolerance
+//!   times the tip's alternating deflection, or fails after the maximum. The
+//!   last revolution is Fourier-analysed into the form of the harmonic result.
+
+use crate::aero::{self, Approximations, SectionMotion, SectionReference};
+use crate::airfoil::AirfoilModel;
+use crate::banded::{BandMatrix, SingularMatrix};
+use crate::beam::{BeamModel, dof_index};
+use crate::case::Case;
+use crate::harmonic::{self, Rayleigh};
+use crate::inflow::{HarmonicAnalysis, Harmonics, RotorInflow, SectionInflow};
+use crate::modal::Mode;
+use crate::steady::{self, SteadyElastic};
+
+/// Relative correction at which the Newton iterations of a step stop.
+pub const NEWTON_TOLERANCE: f64 = 1e-9;
+
+/// Which aerodynamics the transient runs with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aero {
+    /// The nonlinear quasi-steady model with the polars (c_l, c_d, c_m at
+    /// the instantaneous α, Re, M), the default.
+    Full,
+    /// The harmonic method's approximations: linear lift curve, lift only,
+    /// w = w₀ + ΔU_T, β = β₀, steady load direction.
+    Linear,
+}
+
+/// Settings of the time integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransientOptions {
+    /// Time steps per revolution.
+    pub steps_per_revolution: usize,
+    /// Periodic when the largest change of the tip flap deflection between
+    /// consecutive revolutions is below this fraction of its alternating value.
+    pub tolerance: f64,
+    /// Fail after this many revolutions.
+    pub max_revolutions: usize,
+    /// Run at least this many revolutions (≥ 2), or exactly this many when
+    /// `fixed` is set.
+    pub min_revolutions: usize,
+    /// Run exactly `min_revolutions`, without the periodicity test.
+    pub fixed: bool,
+    /// Which aerodynamics.
+    pub aero: Aero,
+    /// Harmonics of the Fourier analysis of the last revolution.
+    pub harmonics: usize,
+}
+
+impl TransientOptions {
+    /// Defaults with the case's number of harmonics: 360 steps per
+    /// revolution, tolerance 1e-3, 2 to 30 revolutions, full aerodynamics.
+    pub fn from_case(case: &Case) -> TransientOptions {
+        TransientOptions {
+            steps_per_revolution: 360,
+            tolerance: 1e-3,
+            max_revolutions: 30,
+            min_revolutions: 2,
+            fixed: false,
+            aero: Aero::Full,
+            harmonics: case.analysis.harmonics,
+        }
+    }
+}
+
+/// Why the transient failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TransientError {
+    /// The case does not rotate.
+    #[error("the transient needs rotation: operating.omega is 0")]
+    NotRotating,
+    /// The response did not become periodic.
+    #[error(
+        "the transient did not become periodic within {revolutions} revolutions: the tip \
+         deflection still changed by {change:.3e} of its alternating value between the last \
+         two (tolerance {tolerance:.1e})"
+    )]
+    NotPeriodic {
+        /// Revolutions run.
+        revolutions: usize,
+        /// Last relative change.
+        change: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+    },
+    /// The Newton iterations of a time step did not converge.
+    #[error(
+        "time step {step} (revolution {revolution}) did not converge: relative correction \
+         {residual:.3e} after {iterations} Newton iterations"
+    )]
+    Step {
+        /// Step within the run.
+        step: usize,
+        /// Revolution.
+        revolution: usize,
+        /// Iterations done.
+        iterations: usize,
+        /// Last relative correction.
+        residual: f64,
+    },
+    /// A matrix was singular.
+    #[error("singular matrix in the time integration: {0}")]
+    Singular(#[from] SingularMatrix),
+    /// Rayleigh damping could not be set up.
+    #[error(transparent)]
+    Damping(#[from] harmonic::HarmonicError),
+}
+
+/// The converged periodic response, in the form of the harmonic result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransientResponse {
+    /// Rotor speed Ω, rad/s.
+    pub omega: f64,
+    /// Revolutions run.
+    pub revolutions: usize,
+    /// Whether the periodicity test passed (always true for a periodic run;
+    /// for a run of fixed length, whether the last change met the tolerance).
+    pub converged: bool,
+    /// Last revolution-to-revolution change of the tip flap deflection,
+    /// relative to its alternating value.
+    pub change: f64,
+    /// Time steps per revolution.
+    pub steps_per_revolution: usize,
+    /// The six DOFs at the tip over the last revolution: mean and harmonics.
+    pub tip: [Harmonics; 6],
+    /// The six DOFs at 75 % radius.
+    pub r75: [Harmonics; 6],
+    /// Root loads [F_x, F_y, F_z, M_x, M_y, M_z] (the hub's force and moment
+    /// on the blade, blade frame), as in the harmonic result.
+    pub root: [Harmonics; 6],
+    /// Tip displacement (u_x, u_y, u_z) at every step of the last revolution, m.
+    pub tip_history: Vec<[f64; 3]>,
+    /// Mean Newton iterations per step.
+    pub newton_iterations: f64,
+}
+
+/// The per-node data of the aerodynamic loads.
+struct NodeAero<'a> {
+    reference: SectionReference,
+    airfoil: &'a AirfoilModel,
+    /// Section loads in the steady state (the offset of the perturbation).
+    steady: [f64; 4],
+}
+
+/// The node loads p − p_std of the state (u, u̇) at azimuth ψ.
+#[allow(clippy::too_many_arguments)]
+fn load_change(
+    nodes: &[NodeAero],
+    case: &Case,
+    air: &aero::Air,
+    inflow: &RotorInflow,
+    approx: Approximations,
+    u: &[f64],
+    v: &[f64],
+    psi: f64,
+    ramp: f64,
+) -> Vec<[f64; 4]> {
+    let (sp, cp) = psi.sin_cos();
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(j, n)| {
+            let x = &n.reference;
+            if j == 0 || x.w <= 1e-9 || air.rho == 0.0 {
+                return [0.0; 4];
+            }
+            let at = |w: &[f64], k| dof_index(j, k).map_or(0.0, |i| w[i]);
+            let full = inflow.at_trig(x.r, sp, cp);
+            // The oblique inflow faded in from the axisymmetric steady one.
+            let f = SectionInflow {
+                u_t: x.u_t + ramp * (full.u_t - x.u_t),
+                u_p: x.u_p + ramp * (full.u_p - x.u_p),
+                u_r: ramp * full.u_r,
+                phi_dot: ramp * full.phi_dot,
+            };
+            let m = SectionMotion {
+                u_y_dot: at(v, 1),
+                u_z_dot: at(v, 2),
+                twist: at(u, 3),
+                twist_rate: at(v, 3),
+                flap_slope: case.rotor.precone - at(u, 4),
+            };
+            let p = aero::quasi_steady(n.airfoil, air, x, &f, &m, approx).vector();
+            std::array::from_fn(|k| p[k] - n.steady[k])
+        })
+        .collect()
+}
+
+/// The time-marching response of the blade about its steady state.
+///
+/// `modes`: the natural modes about the steady state (for Rayleigh damping
+/// from a ratio, as in the harmonic method).
+pub fn solve(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    modes: &[Mode],
+    options: TransientOptions,
+) -> Result<TransientResponse, TransientError> {
+    let op = &case.operating;
+    let omega = op.omega;
+    if omega <= 0.0 {
+        return Err(TransientError::NotRotating);
+    }
+    let approx = match options.aero {
+        Aero::Full => Approximations::NONE,
+        Aero::Linear => Approximations::PAPER,
+    };
+    let air = steady::air_of(case);
+    let steps = options.steps_per_revolution.max(8);
+    let dt = std::f64::consts::TAU / omega / steps as f64;
+    let rayleigh = Rayleigh::from_case(case.structure.damping, modes)?;
+    let inflow = RotorInflow::new(
+        case.analysis.inflow_model,
+        state.aero.lambda0,
+        omega,
+        case.rotor.radius,
+        op.v_inf,
+        op.alpha_h,
+    );
+    let references = harmonic::node_references(case, airfoils, model, state);
+    let nodes: Vec<NodeAero> = references
+        .into_iter()
+        .map(|x| {
+            let airfoil = &airfoils[steady::section_at(case, x.r, 0.0).4];
+            let rest = SectionInflow {
+                u_t: x.u_t,
+                u_p: x.u_p,
+                u_r: 0.0,
+                phi_dot: 0.0,
+            };
+            let steady = if x.w > 1e-9 && air.rho > 0.0 {
+                aero::quasi_steady(airfoil, &air, &x, &rest, &SectionMotion::steady(&x), approx)
+                    .vector()
+            } else {
+                [0.0; 4]
+            };
+            NodeAero {
+                reference: x,
+                airfoil,
+                steady,
+            }
+        })
+        .collect();
+
+    // Constant parts: K0 = K_L + K_SP + K_PM, M, C_R, the steady loads.
+    let mass = model.mass();
+    let k0 = model.rotating_stiffness(omega);
+    let k_std = model.stiffness_about(&state.structure);
+    let mut damping = BandMatrix::zeros(mass.n(), mass.kl(), mass.ku());
+    damping.add_scaled(&mass, rayleigh.alpha);
+    damping.add_scaled(&k_std, rayleigh.beta);
+    let f_cf = model.centrifugal_load(omega);
+    let f_ae_std = model.distributed_load_vector_fn(&|s| state.loads.at(s));
+    let f_steady: Vec<f64> = f_cf.iter().zip(&f_ae_std).map(|(a, b)| a + b).collect();
+    let mut k_eff = k_std.clone();
+    k_eff.add_scaled(&damping, 2.0 / dt);
+    k_eff.add_scaled(&mass, 4.0 / (dt * dt));
+    let k_eff = k_eff.lu()?;
+
+    // Internal force of the steady model: (K0 + K_G(N(u))) u.
+    let internal = |u: &[f64]| -> Vec<f64> {
+        let mut f = k0.mul_vec(u);
+        let g = model.geometric_force(&model.axial_force(u, omega), u);
+        f.iter_mut().zip(&g).for_each(|(a, b)| *a += b);
+        f
+    };
+    // The forward-flight inflow is faded in over the first revolution,
+    // ½(1 − cos(π t/T)), so that the start excites the lightly damped higher
+    // modes (torsion) as little as possible: a sudden start leaves them
+    // ringing for many revolutions.
+    let period = std::f64::consts::TAU / omega;
+    let ramp_at = |t: f64| {
+        if t >= period {
+            1.0
+        } else {
+            0.5 * (1.0 - (std::f64::consts::PI * t / period).cos())
+        }
+    };
+    let external = |u: &[f64], v: &[f64], psi: f64, ramp: f64| -> Vec<f64> {
+        let dp = load_change(&nodes, case, &air, &inflow, approx, u, v, psi, ramp);
+        let f = model.distributed_load_vector(&dp);
+        f_steady.iter().zip(&f).map(|(a, b)| a + b).collect()
+    };
+    let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
+
+    let n = model.dofs();
+    let mut u = state.structure.u.clone();
+    let mut v = vec![0.0; n];
+    // Initial acceleration from M ü = F − C u̇ − f_int.
+    let mut a = {
+        let f = external(&u, &v, 0.0, 0.0);
+        let fi = internal(&u);
+        let mut r: Vec<f64> = f.iter().zip(&fi).map(|(x, y)| x - y).collect();
+        mass.clone().lu()?.solve_in_place(&mut r);
+        r
+    };
+    let tip_uz = dof_index(model.node_s().len() - 1, 2).unwrap_or(0);
+    let mut last_rev: Option<Vec<f64>> = None;
+    let mut change = f64::INFINITY;
+    let mut newton_total = 0usize;
+    let mut step_count = 0usize;
+    let max_revs = if options.fixed {
+        options.min_revolutions.max(1)
+    } else {
+        options.max_revolutions.max(2)
+    };
+    let s75 = 0.75 * case.rotor.radius;
+    for rev in 1..=max_revs {
+        let mut uz = Vec::with_capacity(steps);
+        let mut samples_u: Vec<Vec<f64>> = Vec::with_capacity(steps);
+        let mut samples_root: Vec<[f64; 6]> = Vec::with_capacity(steps);
+        for k in 1..=steps {
+            let t = ((rev - 1) * steps + k) as f64 * dt;
+            let psi = omega * t;
+            // Predictor, then modified Newton on the residual of the step.
+            let mut x: Vec<f64> = (0..n)
+                .map(|i| u[i] + dt * v[i] + 0.5 * dt * dt * a[i])
+                .collect();
+            let mut converged = false;
+            let mut residual = f64::INFINITY;
+            let mut xv = vec![0.0; n];
+            let mut xa = vec![0.0; n];
+            for _ in 0..30 {
+                for i in 0..n {
+                    xv[i] = 2.0 / dt * (x[i] - u[i]) - v[i];
+                    xa[i] = 4.0 / (dt * dt) * (x[i] - u[i]) - 4.0 / dt * v[i] - a[i];
+                }
+                let f = external(&x, &xv, psi, ramp_at(t));
+                let fi = internal(&x);
+                let ma = mass.mul_vec(&xa);
+                let cv = damping.mul_vec(&xv);
+                let mut r: Vec<f64> = (0..n).map(|i| f[i] - fi[i] - ma[i] - cv[i]).collect();
+                k_eff.solve_in_place(&mut r);
+                for (xi, di) in x.iter_mut().zip(&r) {
+                    *xi += di;
+                }
+                residual = norm(&r) / norm(&x).max(f64::MIN_POSITIVE);
+                newton_total += 1;
+                if residual <= NEWTON_TOLERANCE {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                return Err(TransientError::Step {
+                    step: step_count + 1,
+                    revolution: rev,
+                    iterations: 30,
+                    residual,
+                });
+            }
+            for i in 0..n {
+                let vn = 2.0 / dt * (x[i] - u[i]) - v[i];
+                let an = 4.0 / (dt * dt) * (x[i] - u[i]) - 4.0 / dt * v[i] - a[i];
+                v[i] = vn;
+                a[i] = an;
+            }
+            u = x;
+            step_count += 1;
+            uz.push(u[tip_uz]);
+            // Root loads: element 0's inner-end forces with inertia and damping.
+            let dp = load_change(&nodes, case, &air, &inflow, approx, &u, &v, psi, ramp_at(t));
+            let (s0, s1) = (model.node_s()[0], model.node_s()[1]);
+            let axial = model.axial_force(&u, omega);
+            let static_part = model.element_end_forces(0, &u, omega, &axial, &|s| {
+                let t = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+                let base = state.loads.at(s);
+                std::array::from_fn(|c| base[c] + (1.0 - t) * dp[0][c] + t * dp[1][c])
+            });
+            let me = model.element_mass(0);
+            let ke = model.element_stiffness_about(0, omega, &state.structure.axial);
+            let ae = model.element_vector(0, &a);
+            let ve = model.element_vector(0, &v);
+            let root: [f64; 6] = std::array::from_fn(|r| {
+                static_part[r]
+                    + (0..12)
+                        .map(|c| {
+                            me[r][c] * (ae[c] + rayleigh.alpha * ve[c])
+                                + rayleigh.beta * ke[r][c] * ve[c]
+                        })
+                        .sum::<f64>()
+            });
+            samples_root.push(root);
+            samples_u.push(u.clone());
+        }
+        if let Some(prev) = &last_rev {
+            let (lo, hi) = uz
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                    (l.min(x), h.max(x))
+                });
+            let alt = 0.5 * (hi - lo);
+            let diff = uz
+                .iter()
+                .zip(prev)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0f64, f64::max);
+            change = if alt > 0.0 {
+                diff / alt
+            } else if diff == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+        }
+        last_rev = Some(uz);
+        let done = if options.fixed {
+            rev == max_revs
+        } else {
+            rev >= options.min_revolutions.max(2) && change <= options.tolerance
+        };
+        if done {
+            // Fourier analysis of the last revolution: sample j ends the step
+            // at Ψ = 2π(j + 1)/steps, i.e. at entry (j + 1) mod steps of an
+            // azimuth grid starting at Ψ = 0.
+            let fft = HarmonicAnalysis::new(steps);
+            let nh = options.harmonics.max(1).min((steps - 1) / 2);
+            let analyse = |f: &dyn Fn(usize) -> f64| {
+                let mut at = vec![0.0; steps];
+                for j in 0..steps {
+                    at[(j + 1) % steps] = f(j);
+                }
+                fft.harmonics(&at, nh)
+            };
+            let tip_node = model.node_s().len() - 1;
+            let tip: [Harmonics; 6] = std::array::from_fn(|d| {
+                let idx = dof_index(tip_node, d);
+                analyse(&|k| idx.map_or(0.0, |i| samples_u[k][i]))
+            });
+            let r75_samples: Vec<[f64; 6]> = samples_u
+                .iter()
+                .map(|x| model.displacement_at(x, s75))
+                .collect();
+            let r75: [Harmonics; 6] = std::array::from_fn(|d| analyse(&|k| r75_samples[k][d]));
+            let root: [Harmonics; 6] = std::array::from_fn(|c| analyse(&|k| samples_root[k][c]));
+            let tip_history = samples_u
+                .iter()
+                .map(|x| {
+                    let d = |c| dof_index(tip_node, c).map_or(0.0, |i| x[i]);
+                    [d(0), d(1), d(2)]
+                })
+                .collect();
+            let converged = change <= options.tolerance;
+            return Ok(TransientResponse {
+                omega,
+                revolutions: rev,
+                converged,
+                change,
+                steps_per_revolution: steps,
+                tip,
+                r75,
+                root,
+                tip_history,
+                newton_iterations: newton_total as f64 / step_count.max(1) as f64,
+            });
+        }
+    }
+    Err(TransientError::NotPeriodic {
+        revolutions: max_revs,
+        change,
+        tolerance: options.tolerance,
+    })
+}
+
+/// One step of Newmark's average-acceleration method for a linear system
+/// m ẍ + c ẋ + k x = f(t) of one degree of freedom (the integrator of
+/// [`solve`] written out for its test against the analytic response).
+pub fn newmark_scalar(
+    (m, c, k): (f64, f64, f64),
+    (x, v, a): (f64, f64, f64),
+    f_next: f64,
+    dt: f64,
+) -> (f64, f64, f64) {
+    let k_eff = k + 2.0 / dt * c + 4.0 / (dt * dt) * m;
+    let rhs = f_next + m * (4.0 / (dt * dt) * x + 4.0 / dt * v + a) + c * (2.0 / dt * x + v);
+    let xn = rhs / k_eff;
+    let vn = 2.0 / dt * (xn - x) - v;
+    let an = 4.0 / (dt * dt) * (xn - x) - 4.0 / dt * v - a;
+    (xn, vn, an)
+}

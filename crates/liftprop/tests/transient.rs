@@ -1,0 +1,199 @@
+//! The time-marching reference (the paper's section 5.2) and its agreement
+//! with the harmonic method.
+
+use liftprop::beam::BeamModel;
+use liftprop::case::{Case, Override};
+use liftprop::harmonic::{self, HarmonicOptions, HarmonicResponse};
+use liftprop::modal::Mode;
+use liftprop::steady::{self, SteadyElastic};
+use liftprop::transient::{self, Aero, TransientError, TransientOptions, TransientResponse};
+use liftprop::{airfoil, modal};
+
+struct Setup {
+    case: Case,
+    airfoils: Vec<airfoil::AirfoilModel>,
+    model: BeamModel,
+    state: SteadyElastic,
+    modes: Vec<Mode>,
+}
+
+fn setup(sets: &[&str]) -> Setup {
+    let o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    let case = Case::example(&o).unwrap();
+    let airfoils = airfoil::load(&case).unwrap();
+    let model = BeamModel::from_case(&case);
+    let state = steady::elastic(&case, &airfoils, &model, Default::default()).unwrap();
+    let modes = modal::natural_modes_about(&model, state.structure.clone(), 8)
+        .unwrap()
+        .modes;
+    Setup {
+        case,
+        airfoils,
+        model,
+        state,
+        modes,
+    }
+}
+
+fn run(s: &Setup, aero: Aero) -> Result<TransientResponse, TransientError> {
+    let options = TransientOptions {
+        aero,
+        ..TransientOptions::from_case(&s.case)
+    };
+    transient::solve(&s.case, &s.airfoils, &s.model, &s.state, &s.modes, options)
+}
+
+fn harmonic(s: &Setup) -> HarmonicResponse {
+    harmonic::solve(
+        &s.case,
+        &s.airfoils,
+        &s.model,
+        &s.state,
+        &s.modes,
+        HarmonicOptions::from_case(&s.case),
+    )
+    .unwrap()
+}
+
+/// Newmark's average acceleration against the analytic steady-state response
+/// of m ẍ + c ẋ + k x = F cos ωt: X = F/√((k − mω²)² + (cω)²), phase lag
+/// atan2(cω, k − mω²) (Rao, *Mechanical Vibrations*, §3.4). With 360 steps per
+/// forcing period the amplitude is within 1e-4 and the phase within 0.05°
+/// (the method's period error is (ωΔt)²/12).
+#[test]
+fn newmark_matches_the_forced_response_of_an_oscillator() {
+    let (m, c, k) = (1.0, 0.4, 100.0);
+    let (f0, w) = (2.0, 7.0);
+    let steps = 360;
+    let dt = std::f64::consts::TAU / w / steps as f64;
+    let (mut x, mut v) = (0.0, 0.0);
+    let mut a = f0 / m;
+    // Long enough for the free vibration to decay (ζ = 0.02, ω_n = 10).
+    let periods = 120;
+    let mut last = Vec::new();
+    for n in 1..=periods * steps {
+        let t = n as f64 * dt;
+        (x, v, a) = transient::newmark_scalar((m, c, k), (x, v, a), f0 * (w * t).cos(), dt);
+        if n > (periods - 1) * steps {
+            last.push((t, x));
+        }
+    }
+    let amp = f0 / ((k - m * w * w).powi(2) + (c * w).powi(2)).sqrt();
+    let lag = (c * w).atan2(k - m * w * w);
+    // Fourier coefficient of the last period.
+    let (mut re, mut im) = (0.0, 0.0);
+    for &(t, x) in &last {
+        re += x * (w * t).cos();
+        im += x * (w * t).sin();
+    }
+    let (re, im) = (2.0 * re / steps as f64, 2.0 * im / steps as f64);
+    let (a_num, lag_num) = (re.hypot(im), im.atan2(re));
+    assert!((a_num / amp - 1.0).abs() < 1e-4, "{a_num} vs {amp}");
+    assert!(
+        (lag_num - lag).abs().to_degrees() < 0.05,
+        "{lag_num} vs {lag}"
+    );
+}
+
+/// Without damping the average-acceleration method conserves the energy
+/// ½mv² + ½kx² of a free oscillator exactly (it is the trapezoidal rule on a
+/// linear system: Hughes, *The Finite Element Method*, §9.1), here to 1e-12
+/// over 100 periods at 20 steps per period.
+#[test]
+fn newmark_conserves_energy_without_damping() {
+    let (m, k): (f64, f64) = (2.0, 50.0);
+    let (mut x, mut v) = (0.1, 0.0);
+    let mut a = -k * x / m;
+    let e0 = 0.5 * k * x * x;
+    let dt = std::f64::consts::TAU / (k / m).sqrt() / 20.0;
+    for _ in 0..2000 {
+        (x, v, a) = transient::newmark_scalar((m, 0.0, k), (x, v, a), 0.0, dt);
+        let e = 0.5 * m * v * v + 0.5 * k * x * x;
+        assert!((e / e0 - 1.0).abs() < 1e-12, "{e} vs {e0}");
+    }
+}
+
+/// In vacuo nothing excites the blade: the transient stays at the steady
+/// (centrifugal) state, to round-off — the steady state is an exact
+/// equilibrium of the time-discrete system.
+#[test]
+fn in_vacuo_the_steady_state_is_an_equilibrium() {
+    let s = setup(&["operating.rho=0"]);
+    let r = run(&s, Aero::Full).unwrap();
+    let n = s.state.structure.u.len();
+    assert!((r.tip[2].mean - s.state.structure.u[n - 4]).abs() < 1e-12);
+    for d in &r.tip {
+        for a in &d.amplitudes {
+            assert!(a.norm() < 1e-12, "{a}");
+        }
+    }
+}
+
+/// With the harmonic method's own approximations (`--aero linear`) and a small
+/// advance ratio the transient and the harmonic result agree in the 1P
+/// amplitude within 1 % and the phase within 2° (DESIGN.md §3.6): the tip and
+/// 75 % radius flap, lag and twist, and the root flap bending.
+#[test]
+fn linear_transient_agrees_with_the_harmonic_method() {
+    let s = setup(&["operating.v_inf=5"]);
+    let h = harmonic(&s);
+    let t = run(&s, Aero::Linear).unwrap();
+    assert!(t.converged && t.revolutions >= 2);
+    let pairs = [
+        ("tip u_z", h.tip[2].amplitudes[0], t.tip[2].amplitudes[0]),
+        ("tip u_y", h.tip[1].amplitudes[0], t.tip[1].amplitudes[0]),
+        ("tip θ_x", h.tip[3].amplitudes[0], t.tip[3].amplitudes[0]),
+        ("r75 u_z", h.r75[2].amplitudes[0], t.r75[2].amplitudes[0]),
+        ("root M_y", h.root[4].amplitudes[0], t.root[4].amplitudes[0]),
+    ];
+    for (name, a, b) in pairs {
+        let dev = (b.norm() / a.norm() - 1.0).abs();
+        let dphase = (b / a).arg().to_degrees().abs();
+        assert!(
+            dev < 0.01,
+            "{name}: {} vs {} ({:.3} %)",
+            b.norm(),
+            a.norm(),
+            100.0 * dev
+        );
+        assert!(dphase < 2.0, "{name}: phase differs by {dphase:.2}°");
+    }
+    // The means are the steady state in both.
+    assert!((t.tip[2].mean / h.tip[2].mean - 1.0).abs() < 0.01);
+}
+
+/// With the full polars (drag, moment, c_l at the instantaneous Re and M,
+/// dynamic flap slope) on the example the deviation from the harmonic result
+/// is reported and stays below 15 % (the paper sees about 10 %).
+#[test]
+fn full_transient_deviates_moderately_on_the_example() {
+    let s = setup(&[]);
+    let h = harmonic(&s);
+    let t = run(&s, Aero::Full).unwrap();
+    let (a, b) = (h.tip[2].amplitudes[0], t.tip[2].amplitudes[0]);
+    let dev = (b.norm() / a.norm() - 1.0).abs();
+    assert!(
+        dev < 0.15,
+        "tip u_z 1P: {} vs {} ({:.1} %)",
+        b.norm(),
+        a.norm(),
+        100.0 * dev
+    );
+    assert!(t.revolutions <= 10, "{} revolutions", t.revolutions);
+}
+
+/// A run that cannot become periodic within its maximum says so.
+#[test]
+fn non_periodic_is_an_error() {
+    let s = setup(&[]);
+    let options = TransientOptions {
+        max_revolutions: 2,
+        tolerance: 1e-14,
+        steps_per_revolution: 72,
+        ..TransientOptions::from_case(&s.case)
+    };
+    match transient::solve(&s.case, &s.airfoils, &s.model, &s.state, &s.modes, options) {
+        Err(TransientError::NotPeriodic { revolutions, .. }) => assert_eq!(revolutions, 2),
+        other => panic!("expected NotPeriodic, got {other:?}"),
+    }
+}
