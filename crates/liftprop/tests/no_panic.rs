@@ -200,7 +200,7 @@ proptest! {
 
     /// Valid but odd cases (numbers of the example replaced by random ones)
     /// through the beam model, the modal analysis, the steady solutions and
-    /// the harmonic response:
+    /// the harmonic response and the transient:
     /// an error or a result, never a panic.
     #[test]
     fn odd_valid_cases_never_panic_in_the_modal_analysis(
@@ -239,6 +239,15 @@ proptest! {
                         let options = liftprop::harmonic::HarmonicOptions::from_case(&case);
                         let _ = liftprop::harmonic::solve(
                             &case, &airfoils, &model, &state, &modes.modes, options,
+                        );
+                        // And a short transient (coarse steps, few revolutions).
+                        let short = liftprop::transient::TransientOptions {
+                            steps_per_revolution: 24,
+                            max_revolutions: 3,
+                            ..liftprop::transient::TransientOptions::from_case(&case)
+                        };
+                        let _ = liftprop::transient::solve(
+                            &case, &airfoils, &model, &state, &modes.modes, short,
                         );
                     }
                 }
