@@ -336,10 +336,12 @@ pub fn solve(
         options.max_revolutions.max(2)
     };
     let s75 = 0.75 * case.rotor.radius;
+    let me = model.element_mass(0);
+    let ke = model.element_stiffness_about(0, omega, &state.structure.axial);
     for rev in 1..=max_revs {
         let mut uz = Vec::with_capacity(steps);
         let mut samples_u: Vec<Vec<f64>> = Vec::with_capacity(steps);
-        let mut samples_root: Vec<[f64; 6]> = Vec::with_capacity(steps);
+        let mut samples_state: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::with_capacity(steps);
         for k in 1..=steps {
             let t = ((rev - 1) * steps + k) as f64 * dt;
             let psi = omega * t;
@@ -389,29 +391,7 @@ pub fn solve(
             u = x;
             step_count += 1;
             uz.push(u[tip_uz]);
-            // Root loads: element 0's inner-end forces with inertia and damping.
-            let dp = load_change(&nodes, case, &air, &inflow, approx, &u, &v, psi, ramp_at(t));
-            let (s0, s1) = (model.node_s()[0], model.node_s()[1]);
-            let axial = model.axial_force(&u, omega);
-            let static_part = model.element_end_forces(0, &u, omega, &axial, &|s| {
-                let t = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
-                let base = state.loads.at(s);
-                std::array::from_fn(|c| base[c] + (1.0 - t) * dp[0][c] + t * dp[1][c])
-            });
-            let me = model.element_mass(0);
-            let ke = model.element_stiffness_about(0, omega, &state.structure.axial);
-            let ae = model.element_vector(0, &a);
-            let ve = model.element_vector(0, &v);
-            let root: [f64; 6] = std::array::from_fn(|r| {
-                static_part[r]
-                    + (0..12)
-                        .map(|c| {
-                            me[r][c] * (ae[c] + rayleigh.alpha * ve[c])
-                                + rayleigh.beta * ke[r][c] * ve[c]
-                        })
-                        .sum::<f64>()
-            });
-            samples_root.push(root);
+            samples_state.push((t, v.clone(), a.clone()));
             samples_u.push(u.clone());
         }
         if let Some(prev) = &last_rev {
@@ -444,6 +424,35 @@ pub fn solve(
             // Fourier analysis of the last revolution: sample j ends the step
             // at Ψ = 2π(j + 1)/steps, i.e. at entry (j + 1) mod steps of an
             // azimuth grid starting at Ψ = 0.
+            // Root loads of the last revolution: element 0's inner-end forces
+            // with inertia and damping.
+            let root_at = |u: &[f64], v: &[f64], a: &[f64], t: f64| -> [f64; 6] {
+                let psi = omega * t;
+                let dp = load_change(&nodes, case, &air, &inflow, approx, u, v, psi, ramp_at(t));
+                let (s0, s1) = (model.node_s()[0], model.node_s()[1]);
+                let axial = model.axial_force(u, omega);
+                let static_part = model.element_end_forces(0, u, omega, &axial, &|s| {
+                    let r = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+                    let base = state.loads.at(s);
+                    std::array::from_fn(|c| base[c] + (1.0 - r) * dp[0][c] + r * dp[1][c])
+                });
+                let ae = model.element_vector(0, a);
+                let ve = model.element_vector(0, v);
+                std::array::from_fn(|r| {
+                    static_part[r]
+                        + (0..12)
+                            .map(|c| {
+                                me[r][c] * (ae[c] + rayleigh.alpha * ve[c])
+                                    + rayleigh.beta * ke[r][c] * ve[c]
+                            })
+                            .sum::<f64>()
+                })
+            };
+            let samples_root: Vec<[f64; 6]> = samples_u
+                .iter()
+                .zip(&samples_state)
+                .map(|(u, (t, v, a))| root_at(u, v, a, *t))
+                .collect();
             let fft = HarmonicAnalysis::new(steps);
             let nh = options.harmonics.max(1).min((steps - 1) / 2);
             let analyse = |f: &dyn Fn(usize) -> f64| {
