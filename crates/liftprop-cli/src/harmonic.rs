@@ -1,33 +1,19 @@
 //! `liftprop harmonic`: the frequency-domain dynamic response (sections
 //! 4.2–4.4 of the paper) about the steady aeroelastic state.
 
-use liftprop::beam::BeamModel;
 use liftprop::case::Case;
 use liftprop::harmonic::{self, DampedMode, HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::{Harmonics, InflowModel};
 use serde_json::{Value, json};
 
 use crate::BadInput;
+use crate::periodic::{self, Periodic, Setup, phase_cell, signal};
 use crate::table::Table;
 
 /// Largest number of harmonics (the same bound as `analysis.harmonics`).
 const MAX_HARMONICS: usize = 50;
-/// Natural modes about the steady state used for Rayleigh damping, the
-/// resonance warnings and the damped aeroelastic modes.
-const MODE_COUNT: usize = 10;
 /// Frequencies of the transfer function, 0 to (n + 1) Ω.
 const TRANSFER_POINTS: usize = 241;
-
-/// Root load components: (JSON name, table label, index into the internal
-/// loads [F_x, F_y, F_z, M_x, M_y, M_z], unit).
-const ROOT_LOADS: [(&str, &str, usize, &str); 6] = [
-    ("flap_bending", "flap bending M_y", 4, "N m"),
-    ("lag_bending", "lag bending M_z", 5, "N m"),
-    ("torque", "torque M_x", 3, "N m"),
-    ("radial_force", "radial force F_x", 0, "N"),
-    ("flap_shear", "flap shear F_z", 2, "N"),
-    ("lag_shear", "lag shear F_y", 1, "N"),
-];
 
 /// The options of the case with the `--harmonics` override, checked.
 fn options(case: &Case, harmonics: Option<usize>) -> Result<HarmonicOptions, BadInput> {
@@ -66,27 +52,14 @@ struct Results {
 
 fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
     let options = options(case, harmonics)?;
-    let airfoils = liftprop::airfoil::load(case)?;
-    let model = BeamModel::from_case(case);
-    let state = liftprop::steady::elastic(
-        case,
-        &airfoils,
-        &model,
-        liftprop::steady::ElasticOptions::default(),
-    )?;
-    let modes = liftprop::modal::natural_modes_about(
-        &model,
-        state.structure.clone(),
-        MODE_COUNT.min(model.dofs()),
-    )?;
-    let t = std::time::Instant::now();
-    let r = harmonic::solve(case, &airfoils, &model, &state, &modes.modes, options)?;
-    let elapsed = t.elapsed().as_secs_f64();
+    let setup = Setup::new(case)?;
+    let (r, elapsed) = solve(case, &setup, options)?;
+    let (model, modes) = (&setup.model, &setup.modes);
 
     // The damped aeroelastic modes of the same system.
     let omega = case.operating.omega;
     let system = &r.system;
-    let damped = harmonic::aeroelastic_modes(system, &modes.modes, omega)?;
+    let damped = harmonic::aeroelastic_modes(system, modes, omega)?;
 
     // |H(ω)| of u_z at 75 % radius for the 1P load pattern, normalised at ω = 0.
     let n = r.orders.len();
@@ -94,7 +67,7 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
     let omegas: Vec<f64> = (0..TRANSFER_POINTS)
         .map(|k| top * k as f64 / (TRANSFER_POINTS - 1) as f64)
         .collect();
-    let probe = harmonic::displacement_probe(&model, 0.75 * case.rotor.radius, 2);
+    let probe = harmonic::displacement_probe(model, 0.75 * case.rotor.radius, 2);
     let h = harmonic::transfer(system, &r.loads[0], &omegas, &probe)?;
     let h0 = h.first().map_or(0.0, |z| z.norm());
     let magnitude: Vec<f64> = h
@@ -102,12 +75,7 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
         .map(|z| if h0 > 0.0 { z.norm() / h0 } else { f64::NAN })
         .collect();
 
-    let mut warnings: Vec<String> = state
-        .aero
-        .warnings
-        .iter()
-        .map(|w| format!("steady state: {w}"))
-        .collect();
+    let mut warnings = setup.warnings();
     warnings.extend(r.warnings.iter().cloned());
     for m in damped.iter().filter(|m| m.damping_ratio < 0.0) {
         warnings.push(format!(
@@ -117,7 +85,7 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
         ));
     }
     Ok(Results {
-        mu: state.aero.mu,
+        mu: setup.state.aero.mu,
         inflow_model: options.inflow,
         r,
         elapsed,
@@ -127,15 +95,40 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
     })
 }
 
-pub fn run(case: &Case, harmonics: Option<usize>, as_json: bool) -> anyhow::Result<()> {
-    if case.operating.omega <= 0.0 {
-        return Err(BadInput(
-            "harmonic needs rotation: operating.omega is 0 (the excitation is at multiples \
-             of the rotor speed)"
-                .into(),
-        )
-        .into());
+/// The harmonic response about the steady state of `setup`, and the seconds
+/// the solution took.
+pub fn solve(
+    case: &Case,
+    setup: &Setup,
+    options: HarmonicOptions,
+) -> anyhow::Result<(HarmonicResponse, f64)> {
+    let t = std::time::Instant::now();
+    let r = harmonic::solve(
+        case,
+        &setup.airfoils,
+        &setup.model,
+        &setup.state,
+        &setup.modes,
+        options,
+    )?;
+    Ok((r, t.elapsed().as_secs_f64()))
+}
+
+/// The tip, r75 and root signals of a harmonic response.
+pub fn periodic(r: &HarmonicResponse) -> Periodic<'_> {
+    Periodic {
+        tip: &r.tip,
+        r75: &r.r75,
+        root: &r.root,
     }
+}
+
+pub fn run(case: &Case, harmonics: Option<usize>, as_json: bool) -> anyhow::Result<()> {
+    periodic::need_rotation(
+        case,
+        "harmonic",
+        "the excitation is at multiples of the rotor speed",
+    )?;
     let res = compute(case, harmonics)?;
     for w in &res.warnings {
         eprintln!("warning: {w}");
@@ -148,47 +141,8 @@ pub fn run(case: &Case, harmonics: Option<usize>, as_json: bool) -> anyhow::Resu
     Ok(())
 }
 
-/// Amplitudes |x̂_i|.
-fn amplitudes(h: &Harmonics) -> Vec<f64> {
-    h.amplitudes.iter().map(|a| a.norm()).collect()
-}
-
-/// Phases arg x̂_i in degrees: x = mean + Σ |x̂_i| cos(iΨ + phase_i).
-fn phases_deg(h: &Harmonics) -> Vec<f64> {
-    h.amplitudes.iter().map(|a| a.arg().to_degrees()).collect()
-}
-
-/// `{mean, amplitude, phase_deg}` of a periodic signal.
-fn signal(h: &Harmonics) -> Value {
-    json!({
-        "mean": h.mean,
-        "amplitude": amplitudes(h),
-        "phase_deg": phases_deg(h),
-    })
-}
-
-/// `{mean, amplitude, phase_deg, alternating}` of a periodic load.
-fn load_signal(h: &Harmonics) -> Value {
-    let mut v = signal(h);
-    v["alternating"] = json!(h.alternating());
-    v
-}
-
-/// u_z, u_y, θ_x of the six DOFs.
-fn dofs(d: &[Harmonics; 6]) -> Value {
-    json!({
-        "u_z": signal(&d[2]),
-        "u_y": signal(&d[1]),
-        "theta_x": signal(&d[3]),
-    })
-}
-
 fn to_json(case: &Case, res: &Results) -> Value {
     let r = &res.r;
-    let mut root = serde_json::Map::new();
-    for (name, _, c, _) in ROOT_LOADS {
-        root.insert(name.to_string(), load_signal(&r.root[c]));
-    }
     let xyz = |h: &[Harmonics; 3]| {
         json!({
             "x": signal(&h[0]),
@@ -204,9 +158,9 @@ fn to_json(case: &Case, res: &Results) -> Value {
             json!({
                 "s": x.s,
                 "u_z": signal(&x.displacement[2]),
-                "flap_bending": load_signal(&x.internal[4]),
-                "lag_bending": load_signal(&x.internal[5]),
-                "torque": load_signal(&x.internal[3]),
+                "flap_bending": periodic::load_signal(&x.internal[4]),
+                "lag_bending": periodic::load_signal(&x.internal[5]),
+                "torque": periodic::load_signal(&x.internal[3]),
             })
         })
         .collect();
@@ -240,8 +194,8 @@ fn to_json(case: &Case, res: &Results) -> Value {
         "wake_skew_deg": induced.wake_skew.to_degrees(),
         "harmonics": r.orders,
         "rayleigh": {"alpha": r.rayleigh.alpha, "beta": r.rayleigh.beta},
-        "tip": dofs(&r.tip),
-        "r75": dofs(&r.r75),
+        "tip": periodic::dofs(&r.tip),
+        "r75": periodic::dofs(&r.r75),
         "def75": signal(&r.def75),
         "magnification_1p": r.magnification_1p,
         "estimate_45": {
@@ -251,7 +205,7 @@ fn to_json(case: &Case, res: &Results) -> Value {
             "u_z_estimate_m": e.u_z,
             "u_z_harmonic_m": e.u_z_harmonic,
         },
-        "root_loads": root,
+        "root_loads": periodic::root_loads(&r.root),
         "hub_loads": {
             "harmonics": hub_orders,
             "force": xyz(&r.hub.force),
@@ -267,16 +221,6 @@ fn to_json(case: &Case, res: &Results) -> Value {
         "warnings": res.warnings,
         "elapsed_s": res.elapsed,
     })
-}
-
-/// A phase in degrees for a table cell ("-" for a vanishing amplitude).
-fn phase_cell(h: &Harmonics, i: usize) -> String {
-    let a = h.amplitudes[i];
-    if a.norm() > 0.0 {
-        format!("{:.1}", a.arg().to_degrees())
-    } else {
-        "-".into()
-    }
 }
 
 fn print_tables(case: &Case, res: &Results) {
@@ -302,46 +246,7 @@ fn print_tables(case: &Case, res: &Results) {
     println!();
 
     // Displacements per harmonic.
-    let mm = |x: f64| format!("{:.3}", 1e3 * x);
-    let mut t = Table::new(
-        &[
-            "harmonic",
-            "tip u_z [mm]",
-            "phase [°]",
-            "tip u_y [mm]",
-            "phase [°]",
-            "tip θ_x [°]",
-            "phase [°]",
-            "r75 u_z [mm]",
-            "phase [°]",
-        ],
-        &[true; 9],
-    );
-    t.row(vec![
-        "mean".into(),
-        mm(r.tip[2].mean),
-        String::new(),
-        mm(r.tip[1].mean),
-        String::new(),
-        format!("{:.4}", r.tip[3].mean.to_degrees()),
-        String::new(),
-        mm(r.r75[2].mean),
-        String::new(),
-    ]);
-    for (k, &i) in r.orders.iter().enumerate() {
-        t.row(vec![
-            format!("{i}P"),
-            mm(r.tip[2].amplitudes[k].norm()),
-            phase_cell(&r.tip[2], k),
-            mm(r.tip[1].amplitudes[k].norm()),
-            phase_cell(&r.tip[1], k),
-            format!("{:.4}", r.tip[3].amplitudes[k].norm().to_degrees()),
-            phase_cell(&r.tip[3], k),
-            mm(r.r75[2].amplitudes[k].norm()),
-            phase_cell(&r.r75[2], k),
-        ]);
-    }
-    print!("{}", t.render());
+    print!("{}", periodic::deflection_table(periodic(r)).render());
     println!();
 
     // DEF₇₅, magnification, estimate (45).
@@ -385,28 +290,7 @@ fn print_tables(case: &Case, res: &Results) {
     println!();
 
     // Root loads.
-    let mut header: Vec<String> = ["root load (rotating frame)", "unit", "mean", "alternating"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    header.extend(r.orders.iter().map(|i| format!("{i}P")));
-    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    let mut numeric = vec![true; hdr.len()];
-    numeric[0] = false;
-    numeric[1] = false;
-    let mut t = Table::new(&hdr, &numeric);
-    for (_, label, c, unit) in ROOT_LOADS {
-        let h = &r.root[c];
-        let mut row = vec![
-            label.to_string(),
-            unit.to_string(),
-            format!("{:.2}", h.mean),
-            format!("{:.2}", h.alternating()),
-        ];
-        row.extend(h.amplitudes.iter().map(|a| format!("{:.2}", a.norm())));
-        t.row(row);
-    }
-    print!("{}", t.render());
+    print!("{}", periodic::root_load_table(periodic(r)).render());
     println!();
 
     // Hub loads.

@@ -2,11 +2,14 @@
 //! flight, from the command line. A thin layer over the `liftprop` library.
 
 mod check;
+mod compare;
 mod harmonic;
 mod modes;
+mod periodic;
 mod polars;
 mod steady;
 mod table;
+mod transient;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -92,6 +95,43 @@ enum Command {
         #[arg(long, value_name = "N")]
         harmonics: Option<usize>,
     },
+    /// Time-marching reference: the blade integrated over revolutions.
+    ///
+    /// Newmark's average acceleration with the nonlinear section aerodynamics
+    /// at the instantaneous azimuth, started from the steady aeroelastic state
+    /// and run until one revolution repeats the one before; the last
+    /// revolution is Fourier-analysed into the form of the `harmonic` result
+    /// (tip and 75 % radius deflections, root loads). Needs rotation.
+    Transient {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        run: TransientArgs,
+    },
+    /// Harmonic vs transient response side by side, with deviations.
+    ///
+    /// Both about the same steady state: the 1P amplitudes and phases of the
+    /// tip and 75 % radius deflections and the root loads, the deviation of the
+    /// transient from the harmonic result in percent, and the times both took.
+    /// Needs rotation.
+    Compare {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        run: TransientArgs,
+    },
+}
+
+/// Options of the time marching (`transient`, `compare`).
+#[derive(Debug, Args)]
+struct TransientArgs {
+    /// Aerodynamics of the time marching: `full`, the polars with drag and
+    /// moment; `linear`, the harmonic method's own approximations.
+    #[arg(long, value_enum, default_value_t = transient::AeroArg::Full)]
+    aero: transient::AeroArg,
+    /// Time steps per revolution (at least 36 and more than 2 x analysis.harmonics) [default: 360].
+    #[arg(long, value_name = "N")]
+    steps: Option<usize>,
 }
 
 /// Arguments shared by every command that reads a case.
@@ -207,6 +247,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Harmonic { case, harmonics } => {
             let (c, _) = case.load()?;
             harmonic::run(&c, harmonics, case.json)
+        }
+        Command::Transient { case, run } => {
+            let (c, _) = case.load()?;
+            transient::run(&c, run.aero, run.steps, case.json)
+        }
+        Command::Compare { case, run } => {
+            let (c, _) = case.load()?;
+            compare::run(&c, run.aero, run.steps, case.json)
         }
     }
 }

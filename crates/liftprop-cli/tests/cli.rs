@@ -120,16 +120,13 @@ fn help_lists_only_working_commands() {
     let dir = tempfile::tempdir().unwrap();
     let help = stdout(&liftprop(&["--help"], dir.path()));
     assert!(help.contains("example") && help.contains("check"), "{help}");
-    assert!(
-        help.contains("modes") && help.contains("campbell") && help.contains("harmonic"),
-        "{help}"
-    );
-    for later in ["transient", "sweep", "compare"] {
-        assert!(
-            !help.contains(later),
-            "`{later}` listed before it works:\n{help}"
-        );
+    for command in ["modes", "campbell", "harmonic", "transient", "compare"] {
+        assert!(help.contains(command), "`{command}` not listed:\n{help}");
     }
+    assert!(
+        !help.contains("sweep"),
+        "`sweep` listed before it works:\n{help}"
+    );
 }
 
 #[test]
@@ -338,6 +335,189 @@ fn harmonic_tables() {
     ] {
         assert!(table.contains(needle), "table lacks {needle}:\n{table}");
     }
+}
+
+/// The `tip` / `r75` / `root_loads` blocks of a harmonic or transient result
+/// with `n` harmonics.
+fn assert_periodic_shape(v: &serde_json::Value, n: usize, what: &str) {
+    let len = |x: &serde_json::Value| x.as_array().map_or(usize::MAX, |a| a.len());
+    for place in ["tip", "r75"] {
+        for dof in ["u_z", "u_y", "theta_x"] {
+            let d = &v[place][dof];
+            assert!(d["mean"].is_number(), "{what}: {place}.{dof}.mean");
+            assert_eq!(len(&d["amplitude"]), n, "{what}: {place}.{dof}.amplitude");
+            assert_eq!(len(&d["phase_deg"]), n, "{what}: {place}.{dof}.phase_deg");
+        }
+    }
+    for load in [
+        "flap_bending",
+        "lag_bending",
+        "torque",
+        "radial_force",
+        "flap_shear",
+        "lag_shear",
+    ] {
+        let l = &v["root_loads"][load];
+        assert!(l["mean"].is_number(), "{what}: root_loads.{load}.mean");
+        assert!(l["alternating"].is_number(), "{what}: root_loads.{load}");
+        assert_eq!(len(&l["amplitude"]), n, "{what}: root_loads.{load}");
+    }
+    assert!(v["elapsed_s"].as_f64().unwrap() >= 0.0, "{what}: elapsed_s");
+}
+
+#[test]
+fn transient_json_follows_the_interface() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&liftprop(
+        &["transient", "--json", "--aero", "linear"],
+        dir.path(),
+    ));
+    assert_periodic_shape(&v, 5, "transient");
+    assert_eq!(v["tip"]["u_z"]["amplitude"].as_array().unwrap().len(), 5);
+    assert_eq!(v["harmonics"], serde_json::json!([1, 2, 3, 4, 5]));
+    assert_eq!(v["aero"], "linear");
+    assert!(
+        v["revolutions"].as_u64().unwrap() >= 2,
+        "{}",
+        v["revolutions"]
+    );
+    assert_eq!(v["converged"], true);
+    assert!(v["change"].as_f64().unwrap() <= 1e-3);
+    assert!(v["newton_iterations"].as_f64().unwrap() >= 1.0);
+    assert_eq!(v["steps_per_revolution"], 360);
+    // The last revolution, step by step, ending at Ψ = 360°; its average is
+    // the mean of the Fourier analysis.
+    let history = v["tip_history"].as_array().unwrap();
+    assert_eq!(history.len(), 360);
+    assert_eq!(history[0]["psi_deg"], 1.0);
+    assert_eq!(history[359]["psi_deg"], 360.0);
+    let uz: Vec<f64> = history.iter().map(|p| p["u_z"].as_f64().unwrap()).collect();
+    let mean = uz.iter().sum::<f64>() / uz.len() as f64;
+    let fourier = v["tip"]["u_z"]["mean"].as_f64().unwrap();
+    assert!(
+        (mean - fourier).abs() <= 1e-9 * fourier.abs(),
+        "{mean} vs {fourier}"
+    );
+    // The blade flaps by centimetres, once per revolution.
+    let a = tip_uz_1p(&v);
+    assert!(a > 0.0 && a < 0.2, "{a}");
+    let (lo, hi) = uz
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+            (l.min(x), h.max(x))
+        });
+    assert!(
+        0.5 * (hi - lo) > 0.8 * a,
+        "alternating {} vs 1P {a}",
+        0.5 * (hi - lo)
+    );
+}
+
+#[test]
+fn compare_with_the_linear_aerodynamics_agrees() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&liftprop(
+        &["compare", "--json", "--aero", "linear"],
+        dir.path(),
+    ));
+    assert_eq!(v["aero"], "linear");
+    assert_periodic_shape(&v["harmonic"], 5, "compare.harmonic");
+    assert_periodic_shape(&v["transient"], 5, "compare.transient");
+    assert_eq!(v["transient"]["converged"], true);
+    assert!(v["transient"]["revolutions"].as_u64().unwrap() >= 2);
+    let d = &v["deviation"];
+    let dev = |k: &str| {
+        d[k].as_f64()
+            .unwrap_or_else(|| panic!("deviation.{k} is a number: {d}"))
+    };
+    // DESIGN.md §3.6: with the linear polar the two methods agree to well
+    // under 1 % at the example's small μ.
+    let p = dev("tip_u_z_1p_percent");
+    assert!(p.abs() < 1.0, "tip u_z 1P deviation {p} %");
+    let phase = dev("tip_u_z_1p_phase_deg");
+    assert!(phase.abs() < 2.0, "tip u_z 1P phase difference {phase}°");
+    // The deviation is the one of the two amplitudes side by side.
+    let h = tip_uz_1p(&v["harmonic"]);
+    let t = tip_uz_1p(&v["transient"]);
+    assert!((p - 100.0 * (t - h) / h).abs() < 1e-9, "{p} vs {h}, {t}");
+    for q in [
+        "tip_u_y",
+        "tip_theta_x",
+        "r75_u_z",
+        "root_flap_bending",
+        "root_lag_bending",
+        "root_torque",
+        "root_flap_shear",
+    ] {
+        let p = dev(&format!("{q}_1p_percent"));
+        let ph = dev(&format!("{q}_1p_phase_deg"));
+        assert!(
+            p.is_finite() && ph > -180.0 && ph <= 180.0,
+            "{q}: {p} %, {ph}°"
+        );
+    }
+    assert!(dev("tip_u_z_mean_percent").abs() < 1.0);
+    let ratio = v["time_ratio"].as_f64().unwrap();
+    let (he, te) = (
+        v["harmonic"]["elapsed_s"].as_f64().unwrap(),
+        v["transient"]["elapsed_s"].as_f64().unwrap(),
+    );
+    assert!((ratio - te / he).abs() <= 1e-9 * ratio, "{ratio}");
+
+    // The table, with a coarser (faster) time step.
+    let o = liftprop(
+        &["compare", "--aero", "linear", "--steps", "72"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = stdout(&o);
+    for needle in [
+        "tip flap u_z 1P",
+        "root flap bending M_y 1P",
+        "deviation [%]",
+        "phase Δ [°]",
+        "72 steps per revolution",
+        "harmonic ",
+        "ms, transient ",
+        "ratio",
+    ] {
+        assert!(table.contains(needle), "table lacks {needle}:\n{table}");
+    }
+}
+
+#[test]
+fn transient_bad_input_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    for steps in ["10", "35"] {
+        let o = liftprop(&["transient", "--steps", steps], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{steps}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--steps"), "{}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+    }
+    // 20 harmonics cannot be resolved by 40 steps.
+    let o = liftprop(
+        &[
+            "transient",
+            "--steps",
+            "40",
+            "--set",
+            "analysis.harmonics=20",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--steps"), "{}", stderr(&o));
+    for command in ["transient", "compare"] {
+        let o = liftprop(&[command, "--set", "operating.omega=0"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{command}: {}", stderr(&o));
+        assert!(stderr(&o).contains("rotation"), "{}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+        let o = liftprop(&[command, "--aero", "bogus"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{command}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--aero"), "{}", stderr(&o));
+    }
+    let o = liftprop(&["compare", "--steps", "10"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
 
 #[test]
