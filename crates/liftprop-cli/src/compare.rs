@@ -134,20 +134,21 @@ fn first(h: &Harmonics) -> (f64, Option<f64>) {
 }
 
 /// One row of the comparison.
-struct Row {
+pub struct Row {
     /// JSON key of the deviation in percent.
-    key: String,
+    pub key: String,
     /// JSON key of the phase difference, when the row has one.
-    phase_key: Option<String>,
-    label: String,
-    unit: &'static str,
-    harmonic: f64,
-    transient: f64,
-    deviation: Option<f64>,
-    phase: Option<f64>,
+    pub phase_key: Option<String>,
+    pub label: String,
+    pub unit: &'static str,
+    pub harmonic: f64,
+    pub transient: f64,
+    pub deviation: Option<f64>,
+    pub phase: Option<f64>,
 }
 
-fn rows(h: Periodic, t: Periodic) -> Vec<Row> {
+/// The compared quantities (1P amplitudes, tip mean) in table units.
+pub fn rows(h: Periodic, t: Periodic) -> Vec<Row> {
     let mut out = Vec::with_capacity(QUANTITIES.len() + 1);
     // The mean of the tip flap deflection (the steady part of the response).
     let q = &QUANTITIES[0];
@@ -206,12 +207,12 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
 }
 
 /// Both results and their times.
-struct Compared<'a> {
-    aero: AeroArg,
-    h: &'a HarmonicResponse,
-    h_elapsed: f64,
-    t: &'a TransientResponse,
-    t_elapsed: f64,
+pub struct Compared<'a> {
+    pub aero: AeroArg,
+    pub h: &'a HarmonicResponse,
+    pub h_elapsed: f64,
+    pub t: &'a TransientResponse,
+    pub t_elapsed: f64,
 }
 
 impl Compared<'_> {
@@ -220,7 +221,8 @@ impl Compared<'_> {
     }
 }
 
-fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
+/// The JSON document of `compare --json`.
+pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
     let (hp, tp) = (harmonic::periodic(c.h), transient::periodic(c.t));
     let mut h = serde_json::Map::new();
     hp.json_fields(&mut h);

@@ -1,9 +1,12 @@
 //! `liftprop harmonic`: the frequency-domain dynamic response (sections
 //! 4.2–4.4 of the paper) about the steady aeroelastic state.
 
+use liftprop::beam::{BeamModel, dof_index};
 use liftprop::case::Case;
 use liftprop::harmonic::{self, DampedMode, HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::{Harmonics, InflowModel};
+use liftprop::steady::SteadyElastic;
+use num_complex::Complex64;
 use serde_json::{Value, json};
 
 use crate::BadInput;
@@ -16,7 +19,7 @@ const MAX_HARMONICS: usize = 50;
 const TRANSFER_POINTS: usize = 241;
 
 /// The options of the case with the `--harmonics` override, checked.
-fn options(case: &Case, harmonics: Option<usize>) -> Result<HarmonicOptions, BadInput> {
+pub fn options(case: &Case, harmonics: Option<usize>) -> Result<HarmonicOptions, BadInput> {
     let mut options = HarmonicOptions::from_case(case);
     if let Some(n) = harmonics {
         let points = case.analysis.azimuth_points;
@@ -39,21 +42,45 @@ fn options(case: &Case, harmonics: Option<usize>) -> Result<HarmonicOptions, Bad
 }
 
 /// Everything the command computes.
-struct Results {
-    r: HarmonicResponse,
-    mu: f64,
-    inflow_model: InflowModel,
-    elapsed: f64,
-    damped: Vec<DampedMode>,
-    /// Transfer function: ω (rad/s) and |H(ω)| / |H(0)| of u_z at 75 % radius.
-    transfer: (Vec<f64>, Vec<f64>),
-    warnings: Vec<String>,
+pub struct Results {
+    pub r: HarmonicResponse,
+    pub mu: f64,
+    pub inflow_model: InflowModel,
+    pub elapsed: f64,
+    pub damped: Vec<DampedMode>,
+    /// Transfer function of the 1P load pattern: ω (rad/s) and |H(ω)| / |H(0)|.
+    pub transfer: Transfer,
+    pub warnings: Vec<String>,
+}
+
+/// The transfer functions (10) of the 1P load pattern F̂₁ over ω, each
+/// normalised by its value at ω = 0.
+pub struct Transfer {
+    /// ω, rad/s.
+    pub omegas: Vec<f64>,
+    /// |H(ω)| / |H(0)| of u_z at 75 % radius.
+    pub u_z: Vec<f64>,
+    /// |H(ω)| / |H(0)| of the internal flap shear F_z at the node nearest
+    /// 75 % radius.
+    pub f_z: Vec<f64>,
+    /// Spanwise coordinate of that node, m.
+    pub f_z_s: f64,
 }
 
 fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
     let options = options(case, harmonics)?;
     let setup = Setup::new(case)?;
-    let (r, elapsed) = solve(case, &setup, options)?;
+    compute_with(case, &setup, options)
+}
+
+/// The harmonic response about the steady state of `setup`, with its damped
+/// aeroelastic modes, transfer functions and warnings.
+pub fn compute_with(
+    case: &Case,
+    setup: &Setup,
+    options: HarmonicOptions,
+) -> anyhow::Result<Results> {
+    let (r, elapsed) = solve(case, setup, options)?;
     let (model, modes) = (&setup.model, &setup.modes);
 
     // The damped aeroelastic modes of the same system.
@@ -69,11 +96,7 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
         .collect();
     let probe = harmonic::displacement_probe(model, 0.75 * case.rotor.radius, 2);
     let h = harmonic::transfer(system, &r.loads[0], &omegas, &probe)?;
-    let h0 = h.first().map_or(0.0, |z| z.norm());
-    let magnitude: Vec<f64> = h
-        .iter()
-        .map(|z| if h0 > 0.0 { z.norm() / h0 } else { f64::NAN })
-        .collect();
+    let (f_z_s, f) = flap_shear_transfer(case, model, &setup.state, &r, &omegas)?;
 
     let mut warnings = setup.warnings();
     warnings.extend(r.warnings.iter().cloned());
@@ -90,9 +113,81 @@ fn compute(case: &Case, harmonics: Option<usize>) -> anyhow::Result<Results> {
         r,
         elapsed,
         damped,
-        transfer: (omegas, magnitude),
+        transfer: Transfer {
+            u_z: normalised(&h),
+            f_z: normalised(&f),
+            omegas,
+            f_z_s,
+        },
         warnings,
     })
+}
+
+/// |z| / |z(ω = 0)| (NaN when the first value vanishes).
+fn normalised(h: &[Complex64]) -> Vec<f64> {
+    let h0 = h.first().map_or(0.0, |z| z.norm());
+    h.iter()
+        .map(|z| if h0 > 0.0 { z.norm() / h0 } else { f64::NAN })
+        .collect()
+}
+
+/// The internal flap shear F_z at the node nearest 75 % radius (the force
+/// the inboard part exerts on the element outboard of it) for the 1P load
+/// pattern at each ω: rows 0..6 of (K_e − ω² M_e + jω (α M_e + β K_e)) û_e
+/// − F̂_e with the external 1P loads and the aerodynamic motion loads at ω,
+/// as the library evaluates the internal loads of a harmonic. Returns that
+/// node's s and the complex F_z per ω.
+fn flap_shear_transfer(
+    case: &Case,
+    model: &BeamModel,
+    state: &SteadyElastic,
+    r: &HarmonicResponse,
+    omegas: &[f64],
+) -> anyhow::Result<(f64, Vec<Complex64>)> {
+    let rho = case.operating.rho;
+    let ns = model.node_s();
+    let elements = model.elements().len();
+    let target = 0.75 * case.rotor.radius;
+    let e = (0..elements)
+        .min_by(|&a, &b| (ns[a] - target).abs().total_cmp(&(ns[b] - target).abs()))
+        .unwrap_or(0);
+    let external = harmonic::node_excitation(&r.sections, &r.wind_angle, rho, 1, &r.inflow);
+    let derivatives = harmonic::node_derivatives(&r.sections, rho);
+    let k = model.element_stiffness_about(e, case.operating.omega, &state.structure.axial);
+    let m = model.element_mass(e);
+    let map = model.element_dof_indices(e);
+    let w = model.load_matrix(e);
+    let zero = Complex64::new(0.0, 0.0);
+    let rayleigh = r.system.rayleigh;
+    let mut out = Vec::with_capacity(omegas.len());
+    for &om in omegas {
+        let u = r.system.solve(om, &r.loads[0])?;
+        let at = |node: usize, dof: usize| dof_index(node, dof).map_or(zero, |i| u[i]);
+        // External plus motion loads (p_x, p_y, p_z, m_x) at the element's two nodes.
+        let p: [[Complex64; 4]; 2] = std::array::from_fn(|end| {
+            let node = e + end;
+            let d = &derivatives[node];
+            let j = Complex64::new(0.0, om);
+            let (uy, uz, tx) = (at(node, 1), at(node, 2), at(node, 3));
+            std::array::from_fn(|c| {
+                external[node][c]
+                    + d.twist[c] * tx
+                    + j * (d.rates[0][c] * uy + d.rates[1][c] * uz + d.rates[2][c] * tx)
+            })
+        });
+        let ue: [Complex64; 12] = std::array::from_fn(|a| map[a].map_or(zero, |i| u[i]));
+        let ck = Complex64::new(1.0, om * rayleigh.beta);
+        let cm = Complex64::new(-om * om, om * rayleigh.alpha);
+        let row = 2; // F_z
+        let (mut ku, mut mu) = (zero, zero);
+        for b in 0..12 {
+            ku += ue[b] * k[row][b];
+            mu += ue[b] * m[row][b];
+        }
+        let fe: Complex64 = (0..8).map(|c| p[c / 4][c % 4] * w[row][c]).sum();
+        out.push(ck * ku + cm * mu - fe);
+    }
+    Ok((ns[e], out))
 }
 
 /// The harmonic response about the steady state of `setup`, and the seconds
@@ -141,7 +236,8 @@ pub fn run(case: &Case, harmonics: Option<usize>, as_json: bool) -> anyhow::Resu
     Ok(())
 }
 
-fn to_json(case: &Case, res: &Results) -> Value {
+/// The JSON document of `harmonic --json`.
+pub fn to_json(case: &Case, res: &Results) -> Value {
     let r = &res.r;
     let xyz = |h: &[Harmonics; 3]| {
         json!({
@@ -179,8 +275,8 @@ fn to_json(case: &Case, res: &Results) -> Value {
             })
         })
         .collect();
-    let (omegas, magnitude) = &res.transfer;
-    let per_rev: Vec<f64> = omegas.iter().map(|w| w / r.omega).collect();
+    let tr = &res.transfer;
+    let per_rev: Vec<f64> = tr.omegas.iter().map(|w| w / r.omega).collect();
     let e = &r.estimate;
     let induced = &r.inflow.induced;
     json!({
@@ -214,9 +310,11 @@ fn to_json(case: &Case, res: &Results) -> Value {
         "span": span,
         "damped_modes": damped,
         "transfer": {
-            "omega_rad_s": omegas,
+            "omega_rad_s": tr.omegas,
             "per_rev": per_rev,
-            "u_z_r75": magnitude,
+            "u_z_r75": tr.u_z,
+            "f_z_r75": tr.f_z,
+            "f_z_node_s": tr.f_z_s,
         },
         "warnings": res.warnings,
         "elapsed_s": res.elapsed,
@@ -271,7 +369,7 @@ fn print_tables(case: &Case, res: &Results) {
         1e3 * e.u_z,
         1e3 * e.u_z_harmonic
     );
-    let (omegas, magnitude) = &res.transfer;
+    let (omegas, magnitude) = (&res.transfer.omegas, &res.transfer.u_z);
     if let Some((k, peak)) = magnitude
         .iter()
         .enumerate()
@@ -378,5 +476,22 @@ mod tests {
             assert!(e.0.contains("--harmonics"), "{}", e.0);
         }
         assert!(options(&case, Some(35)).is_ok());
+    }
+
+    #[test]
+    fn flap_shear_transfer_at_1p_is_the_internal_load_of_the_response() {
+        let case = Case::example(&[]).unwrap();
+        let setup = Setup::new(&case).unwrap();
+        let (r, _) = solve(&case, &setup, HarmonicOptions::from_case(&case)).unwrap();
+        let omega = case.operating.omega;
+        let (s, f) = flap_shear_transfer(&case, &setup.model, &setup.state, &r, &[omega]).unwrap();
+        let node = setup.model.node_s().iter().position(|&x| x == s).unwrap();
+        let want = r.nodes[node].internal[2].amplitudes[0];
+        assert!((s - 0.75 * case.rotor.radius).abs() < 0.05, "{s}");
+        assert!(
+            (f[0] - want).norm() <= 1e-9 * want.norm().max(1e-12),
+            "{} vs {want}",
+            f[0]
+        );
     }
 }

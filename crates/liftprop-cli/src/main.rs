@@ -6,7 +6,9 @@ mod compare;
 mod harmonic;
 mod modes;
 mod periodic;
+mod plots;
 mod polars;
+mod report;
 mod steady;
 mod table;
 mod transient;
@@ -120,6 +122,30 @@ enum Command {
         #[command(flatten)]
         run: TransientArgs,
     },
+    /// The whole analysis into a report folder: summary.json, CSV tables, SVG
+    /// plots and one self-contained report.html.
+    ///
+    /// Steady state, natural modes, Campbell diagram (0 to 1.2 x the
+    /// operating speed), harmonic response with damped aeroelastic modes and
+    /// transfer functions, transient reference (full polars) and the
+    /// harmonic-vs-transient comparison. Existing files in DIR are
+    /// overwritten. `--json` prints summary.json on stdout. Needs rotation.
+    Run {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Output directory (created).
+        #[arg(
+            short = 'o',
+            long = "output",
+            value_name = "DIR",
+            default_value = "liftprop-report"
+        )]
+        output: PathBuf,
+        /// Also write PNG versions of the plots (needs a font for the bitmap
+        /// backend; without one, says so and writes SVG only).
+        #[arg(long)]
+        png: bool,
+    },
 }
 
 /// Options of the time marching (`transient`, `compare`).
@@ -229,11 +255,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             csv,
         } => {
             let (c, _) = case.load()?;
-            let range = rpm.unwrap_or_else(|| modes::RpmRange {
-                start: 0.0,
-                end: 1.2 * c.operating.omega * 30.0 / std::f64::consts::PI,
-                count: 25,
-            });
+            let range = rpm.unwrap_or_else(|| modes::default_range(&c));
             if range.end == 0.0 && range.count > 1 {
                 return Err(BadInput(
                     "campbell needs rotation: the case has omega = 0, so give a speed range \
@@ -255,6 +277,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare { case, run } => {
             let (c, _) = case.load()?;
             compare::run(&c, run.aero, run.steps, case.json)
+        }
+        Command::Run { case, output, png } => {
+            let (c, origin) = case.load()?;
+            report::run(&c, &origin, &output, png, case.json)
         }
     }
 }

@@ -5,10 +5,10 @@ use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::Context;
-use liftprop::beam::{BeamModel, StaticOptions};
+use liftprop::beam::{BeamModel, StaticOptions, StaticSolution};
 use liftprop::case::Case;
-use liftprop::modal::{self, ModalAnalysis};
-use serde_json::json;
+use liftprop::modal::{self, Campbell, Mode};
+use serde_json::{Value, json};
 
 use crate::table::Table;
 
@@ -21,7 +21,7 @@ pub const STATE_VACUO: &str =
 pub const STATE_AERO: &str = "steady aeroelastic state (aerodynamic loads as static loads; \
      aerodynamic stiffness and damping not included)";
 
-fn state_note(case: &Case) -> &'static str {
+pub fn state_note(case: &Case) -> &'static str {
     if case.operating.rho > 0.0 && case.operating.omega > 0.0 {
         STATE_AERO
     } else {
@@ -103,13 +103,70 @@ impl RpmRange {
 }
 
 /// Tip displacement u_x, u_y, u_z, m (+ 0.0 turns a −0 into 0 for printing).
-fn tip(a: &ModalAnalysis) -> [f64; 3] {
-    let n = a.state.u.len();
+fn tip(state: &StaticSolution) -> [f64; 3] {
+    let n = state.u.len();
     [
-        a.state.u[n - 6] + 0.0,
-        a.state.u[n - 5] + 0.0,
-        a.state.u[n - 4] + 0.0,
+        state.u[n - 6] + 0.0,
+        state.u[n - 5] + 0.0,
+        state.u[n - 4] + 0.0,
     ]
+}
+
+/// The default speed range of a Campbell diagram: 0 to 1.2 x the case's
+/// speed, 25 speeds.
+pub fn default_range(case: &Case) -> RpmRange {
+    RpmRange {
+        start: 0.0,
+        end: 1.2 * case.operating.omega * RPM,
+        count: 25,
+    }
+}
+
+/// The modes as CSV (one row per mode).
+pub fn modes_csv(modes: &[Mode]) -> String {
+    let mut s = String::from("index,frequency_hz,per_rev,kind,flap,lag,torsion,axial\n");
+    for m in modes {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{}\n",
+            m.index,
+            m.frequency_hz,
+            m.per_rev.map_or(String::new(), |p| p.to_string()),
+            m.kind,
+            m.energy.flap,
+            m.energy.lag,
+            m.energy.torsion,
+            m.energy.axial
+        ));
+    }
+    s
+}
+
+/// The JSON document of `modes --json`: the modes about `state` at `omega`.
+pub fn modes_json(case: &Case, omega: f64, state: &StaticSolution, modes: &[Mode]) -> Value {
+    let t = tip(state);
+    let modes: Vec<_> = modes
+        .iter()
+        .map(|m| {
+            json!({
+                "index": m.index,
+                "frequency_hz": m.frequency_hz,
+                "per_rev": m.per_rev,
+                "kind": m.kind,
+                "energy": m.energy,
+            })
+        })
+        .collect();
+    json!({
+        "name": case.name,
+        "omega": omega,
+        "rpm": omega * RPM,
+        "state": state_note(case),
+        "static": {
+            "iterations": state.iterations,
+            "tip_deflection_m": {"x": t[0], "y": t[1], "z": t[2]},
+        },
+        "modes": modes,
+    })
 }
 
 pub fn modes(case: &Case, count: usize, as_json: bool, csv: Option<&Path>) -> anyhow::Result<()> {
@@ -119,48 +176,12 @@ pub fn modes(case: &Case, count: usize, as_json: bool, csv: Option<&Path>) -> an
     let a = modal::natural_modes_about(&model, state_at(case, &airfoils, &model, omega)?, count)?;
     let note = state_note(case);
     if let Some(path) = csv {
-        let mut s = String::from("index,frequency_hz,per_rev,kind,flap,lag,torsion,axial\n");
-        for m in &a.modes {
-            s.push_str(&format!(
-                "{},{},{},{},{},{},{},{}\n",
-                m.index,
-                m.frequency_hz,
-                m.per_rev.map_or(String::new(), |p| p.to_string()),
-                m.kind,
-                m.energy.flap,
-                m.energy.lag,
-                m.energy.torsion,
-                m.energy.axial
-            ));
-        }
-        std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))?;
+        std::fs::write(path, modes_csv(&a.modes))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
-    let t = tip(&a);
+    let t = tip(&a.state);
     if as_json {
-        let modes: Vec<_> = a
-            .modes
-            .iter()
-            .map(|m| {
-                json!({
-                    "index": m.index,
-                    "frequency_hz": m.frequency_hz,
-                    "per_rev": m.per_rev,
-                    "kind": m.kind,
-                    "energy": m.energy,
-                })
-            })
-            .collect();
-        let v = json!({
-            "name": case.name,
-            "omega": omega,
-            "rpm": omega * RPM,
-            "state": note,
-            "static": {
-                "iterations": a.state.iterations,
-                "tip_deflection_m": {"x": t[0], "y": t[1], "z": t[2]},
-            },
-            "modes": modes,
-        });
+        let v = modes_json(case, omega, &a.state, &a.modes);
         println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
@@ -196,13 +217,16 @@ pub fn modes(case: &Case, count: usize, as_json: bool, csv: Option<&Path>) -> an
     Ok(())
 }
 
-pub fn campbell(
-    case: &Case,
-    range: &RpmRange,
-    count: usize,
-    as_json: bool,
-    csv: Option<&Path>,
-) -> anyhow::Result<()> {
+/// A computed Campbell diagram: the speeds (rpm and rad/s) and the tracked modes.
+pub struct Diagram {
+    pub rpm: Vec<f64>,
+    pub omegas: Vec<f64>,
+    pub campbell: Campbell,
+}
+
+/// The Campbell diagram over `range` (a progress bar on stderr when it is a
+/// terminal).
+pub fn diagram(case: &Case, range: &RpmRange, count: usize) -> anyhow::Result<Diagram> {
     let model = BeamModel::from_case(case);
     let rpm = range.values();
     let omegas: Vec<f64> = rpm.iter().map(|r| r / RPM).collect();
@@ -232,37 +256,65 @@ pub fn campbell(
         count,
         &|w| state_at(case, &airfoils, &model, w),
         &tick,
-    )?;
-    let note = state_note(case);
+    );
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if let Some(path) = csv {
+    Ok(Diagram {
+        rpm,
+        omegas,
+        campbell: c?,
+    })
+}
+
+impl Diagram {
+    /// The diagram as CSV: one row per speed, one column per tracked mode.
+    pub fn csv(&self) -> String {
+        let c = &self.campbell;
         let mut s = String::from("rpm,omega_rad_s");
         for (i, m) in c.modes.iter().enumerate() {
             s.push_str(&format!(",mode{}_{}_hz", i + 1, m.kind));
         }
         s.push('\n');
-        for (k, r) in rpm.iter().enumerate() {
-            s.push_str(&format!("{r},{}", omegas[k]));
+        for (k, r) in self.rpm.iter().enumerate() {
+            s.push_str(&format!("{r},{}", self.omegas[k]));
             for m in &c.modes {
                 s.push_str(&format!(",{}", m.frequency_hz[k]));
             }
             s.push('\n');
         }
-        std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))?;
+        s
+    }
+
+    /// The JSON document of `campbell --json`.
+    pub fn json(&self, case: &Case) -> Value {
+        json!({
+            "name": case.name,
+            "rpm": self.rpm,
+            "omega": self.omegas,
+            "state": state_note(case),
+            "modes": self.campbell.modes,
+        })
+    }
+}
+
+pub fn campbell(
+    case: &Case,
+    range: &RpmRange,
+    count: usize,
+    as_json: bool,
+    csv: Option<&Path>,
+) -> anyhow::Result<()> {
+    let d = diagram(case, range, count)?;
+    let note = state_note(case);
+    if let Some(path) = csv {
+        std::fs::write(path, d.csv()).with_context(|| format!("writing {}", path.display()))?;
     }
     if as_json {
-        let v = json!({
-            "name": case.name,
-            "rpm": rpm,
-            "omega": omegas,
-            "state": note,
-            "modes": c.modes,
-        });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        println!("{}", serde_json::to_string_pretty(&d.json(case))?);
         return Ok(());
     }
+    let (rpm, c) = (&d.rpm, &d.campbell);
     println!("Campbell diagram, natural frequencies in Hz, about the {note}");
     println!("(modes tracked from speed to speed by their shapes, not sorted by frequency)");
     println!();

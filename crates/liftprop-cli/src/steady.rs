@@ -112,6 +112,13 @@ pub fn run(case: &Case, rigid: bool, as_json: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The JSON document of `steady --json` for the elastic blade.
+pub fn elastic_json(case: &Case, e: &SteadyElastic) -> serde_json::Value {
+    let mut v = to_json(case, &e.aero);
+    add_elastic(&mut v, e);
+    v
+}
+
 /// The elastic blade's fields over the rigid ones.
 fn add_elastic(v: &mut serde_json::Value, e: &SteadyElastic) {
     let d = e.tip_deflection;

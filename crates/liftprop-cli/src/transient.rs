@@ -129,7 +129,8 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
     Ok(())
 }
 
-fn to_json(
+/// The JSON document of `transient --json`.
+pub fn to_json(
     case: &Case,
     aero: AeroArg,
     r: &TransientResponse,

@@ -120,7 +120,14 @@ fn help_lists_only_working_commands() {
     let dir = tempfile::tempdir().unwrap();
     let help = stdout(&liftprop(&["--help"], dir.path()));
     assert!(help.contains("example") && help.contains("check"), "{help}");
-    for command in ["modes", "campbell", "harmonic", "transient", "compare"] {
+    for command in [
+        "modes",
+        "campbell",
+        "harmonic",
+        "transient",
+        "compare",
+        "run",
+    ] {
         assert!(help.contains(command), "`{command}` not listed:\n{help}");
     }
     assert!(
