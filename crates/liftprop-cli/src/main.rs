@@ -141,8 +141,8 @@ enum Command {
             default_value = "liftprop-report"
         )]
         output: PathBuf,
-        /// Also write PNG versions of the plots (needs a font for the bitmap
-        /// backend; without one, says so and writes SVG only).
+        /// Also write PNG versions of the plots (rendered with the embedded
+        /// DejaVu Sans font).
         #[arg(long)]
         png: bool,
     },

@@ -27,6 +27,7 @@ pub enum Style {
 }
 
 /// One curve of a plot.
+#[derive(Clone)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
@@ -62,6 +63,7 @@ impl Series {
 }
 
 /// One chart: title, axis labels (quantity and unit) and curves.
+#[derive(Clone)]
 pub struct Plot {
     pub title: String,
     pub x_label: String,
@@ -221,8 +223,40 @@ const WIDTH: u32 = 760;
 /// Height of one chart, px.
 const HEIGHT: u32 = 420;
 
+/// DejaVu Sans (Bitstream Vera license, data/fonts/LICENSE), embedded so
+/// that text renders the same on every machine, with or without system fonts.
+static FONT: &[u8] = include_bytes!("../../../data/fonts/DejaVuSans.ttf");
+
+/// Registers the embedded font as plotters' "sans-serif" (once).
+fn register_font() -> anyhow::Result<()> {
+    static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    DONE.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .map_err(|_| "the embedded font is invalid".to_string())
+    })
+    .clone()
+    .map_err(|e| anyhow::anyhow!(e))
+}
+
+/// Writes `plots`, stacked vertically, as a PNG image to `path`.
+pub fn png(plots: &[Plot], path: &std::path::Path) -> anyhow::Result<()> {
+    register_font()?;
+    let rows = plots.len().max(1);
+    let root = BitMapBackend::new(path, (WIDTH, HEIGHT * rows as u32)).into_drawing_area();
+    root.fill(&WHITE)
+        .map_err(|e| anyhow::anyhow!("png: {e:?}"))?;
+    let areas = root.split_evenly((rows, 1));
+    for (p, a) in plots.iter().zip(&areas) {
+        p.draw(a)?;
+    }
+    root.present()
+        .map_err(|e| anyhow::anyhow!("png {}: {e:?}", path.display()))?;
+    Ok(())
+}
+
 /// The SVG document of `plots`, stacked vertically.
 pub fn svg(plots: &[Plot]) -> anyhow::Result<String> {
+    register_font()?;
     let mut out = String::new();
     {
         let rows = plots.len().max(1);

@@ -118,17 +118,10 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         t_elapsed,
         warnings,
     };
-    let files = write(&run, dir)?;
+    let files = write(&run, dir, png)?;
     progress.finish();
     for w in &run.warnings {
         eprintln!("warning: {w}");
-    }
-    if png {
-        eprintln!(
-            "PNG output needs a TrueType font for plotters' bitmap backend, and this build \
-             renders text without fonts (SVG only); wrote the SVG plots, open them or \
-             report.html in a browser (or convert them, e.g. with rsvg-convert)"
-        );
     }
     if as_json {
         println!("{}", serde_json::to_string_pretty(&summary(&run, &files))?);
@@ -139,7 +132,7 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
 }
 
 /// Writes every file into `dir` (created); returns their names.
-fn write(run: &Run, dir: &Path) -> anyhow::Result<Vec<String>> {
+fn write(run: &Run, dir: &Path, png: bool) -> anyhow::Result<Vec<String>> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut files: Vec<(String, String)> = vec![
         ("sections.csv".into(), sections_csv(run)),
@@ -154,6 +147,14 @@ fn write(run: &Run, dir: &Path) -> anyhow::Result<Vec<String>> {
         files.push((f.file.clone(), f.svg.clone()));
     }
     let mut names: Vec<String> = files.iter().map(|f| f.0.clone()).collect();
+    if png {
+        for f in &figures {
+            let name = format!("{}.png", f.id);
+            let path = dir.join(&name);
+            plots::png(&f.plots, &path).with_context(|| format!("writing {}", path.display()))?;
+            names.push(name);
+        }
+    }
     names.push("summary.json".into());
     names.push("report.html".into());
     let summary = serde_json::to_string_pretty(&summary(run, &names))?;
@@ -455,6 +456,7 @@ struct Figure {
     file: String,
     caption: String,
     svg: String,
+    plots: Vec<Plot>,
 }
 
 /// Index of the node whose section radius is nearest `r`.
@@ -489,6 +491,7 @@ fn figures(run: &Run) -> anyhow::Result<Vec<Figure>> {
             file: format!("{id}.svg"),
             caption,
             svg: plots::svg(&plots)?,
+            plots,
         });
         Ok(())
     };

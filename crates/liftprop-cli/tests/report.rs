@@ -34,7 +34,7 @@ fn report() -> &'static Path {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("report");
         let o = Command::new(env!("CARGO_BIN_EXE_liftprop"))
-            .args(["run", "-o"])
+            .args(["run", "--png", "-o"])
             .arg(&out)
             .current_dir(dir.path())
             .output()
@@ -48,6 +48,23 @@ fn report() -> &'static Path {
         (dir, out)
     });
     out
+}
+
+/// `--png`: a PNG next to every SVG, rendered with the embedded font (the
+/// file starts with the PNG signature and is of plot size, not empty).
+#[test]
+fn png_versions_of_the_plots() {
+    let dir = report();
+    for f in FILES.iter().filter(|f| f.ends_with(".svg")) {
+        let p = dir.join(f.replace(".svg", ".png"));
+        let bytes = std::fs::read(&p).unwrap_or_default();
+        assert!(
+            bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+            "{} is not a PNG",
+            p.display()
+        );
+        assert!(bytes.len() > 5_000, "{} is suspiciously small", p.display());
+    }
 }
 
 #[test]
