@@ -208,15 +208,19 @@ pub fn eigenpairs_krylov(
     let mut basis: Vec<Vec<f64>> = Vec::new();
     let mut mbasis: Vec<Vec<f64>> = Vec::new();
     let mut kv: Vec<Vec<f64>> = Vec::new();
-    let mut block: Vec<Vec<f64>> = (0..BLOCK).map(|_| rng.next_vec(n)).collect();
+    // The block to expand: vectors with M times them where already known
+    // (every basis vector's M-image is kept, so only the start block needs a
+    // product).
+    let mut block: Vec<(Vec<f64>, Option<Vec<f64>>)> =
+        (0..BLOCK).map(|_| (rng.next_vec(n), None)).collect();
     // Measured on beams: 10 modes need a basis of 36 to 48 vectors.
     let mut target = (4 * count + 2).div_ceil(BLOCK) * BLOCK;
     let max_dim = (6 * count + 24).min(n);
     loop {
         while basis.len() < target.min(max_dim) {
             let mut next = Vec::with_capacity(BLOCK);
-            for x in &block {
-                let mut y = m.mul_vec(x);
+            for (x, mx) in &block {
+                let mut y = mx.clone().unwrap_or_else(|| m.mul_vec(x));
                 kf.solve_in_place(&mut y);
                 let mut accepted = false;
                 for attempt in 0..2 {
@@ -238,10 +242,11 @@ pub fn eigenpairs_krylov(
                     let norm = dot(&y, &my).sqrt();
                     if norm > 0.0 && norm.is_finite() {
                         y.iter_mut().for_each(|v| *v /= norm);
-                        mbasis.push(my.iter().map(|v| v / norm).collect());
+                        let my: Vec<f64> = my.iter().map(|v| v / norm).collect();
                         kv.push(k.mul_vec(&y));
                         basis.push(y.clone());
-                        next.push(y.clone());
+                        next.push((y.clone(), Some(my.clone())));
+                        mbasis.push(my);
                         accepted = true;
                         break;
                     }
