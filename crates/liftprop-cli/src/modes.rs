@@ -5,66 +5,14 @@ use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::Context;
-use liftprop::beam::{BeamModel, StaticOptions, StaticSolution};
 use liftprop::case::Case;
-use liftprop::modal::{self, Campbell, Mode};
-use serde_json::{Value, json};
+use liftprop::modal::Mode;
 
 use crate::table::Table;
 
-const RPM: f64 = 30.0 / std::f64::consts::PI;
+const RPM: f64 = liftprop::analyses::RPM;
 
-/// What the modes are taken about.
-pub const STATE_VACUO: &str =
-    "centrifugally loaded blade, in vacuo (rho = 0: no aerodynamic loads)";
-/// What the modes are taken about when there is air.
-pub const STATE_AERO: &str = "steady aeroelastic state (aerodynamic loads as static loads; \
-     aerodynamic stiffness and damping not included)";
-
-pub fn state_note(case: &Case) -> &'static str {
-    if case.operating.rho > 0.0 && case.operating.omega > 0.0 {
-        STATE_AERO
-    } else {
-        STATE_VACUO
-    }
-}
-
-/// The static state the modes are taken about at rotor speed `omega`: the
-/// steady aeroelastic equilibrium with air, the centrifugal state in vacuo
-/// (or without rotation).
-fn state_at(
-    case: &Case,
-    airfoils: &[liftprop::airfoil::AirfoilModel],
-    model: &BeamModel,
-    omega: f64,
-) -> Result<liftprop::beam::StaticSolution, modal::ModalError> {
-    if case.operating.rho > 0.0 && omega > 0.0 {
-        let mut c = case.clone();
-        c.operating.omega = omega;
-        liftprop::steady::elastic(
-            &c,
-            airfoils,
-            model,
-            liftprop::steady::ElasticOptions::default(),
-        )
-        .map(|e| e.structure)
-        .map_err(|e| modal::ModalError::State(e.to_string()))
-    } else {
-        Ok(model.static_equilibrium(omega, None, StaticOptions::default())?)
-    }
-}
-
-/// The warning for a modal analysis that fell back to the slow dense
-/// eigensolver, if it did.
-pub fn method_warning(method: &modal::EigenMethod) -> Option<String> {
-    match method {
-        modal::EigenMethod::DenseFallback(why) => Some(format!(
-            "the Krylov eigensolver could not certify its result ({why}); the modes come from \
-             the dense eigensolver, which is slow for large meshes"
-        )),
-        _ => None,
-    }
-}
+pub use liftprop::analyses::{Diagram, state_note};
 
 /// A rotor-speed range `A:B:N` in rpm: N equally spaced speeds from A to B.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,16 +62,6 @@ impl RpmRange {
     }
 }
 
-/// Tip displacement u_x, u_y, u_z, m (+ 0.0 turns a −0 into 0 for printing).
-fn tip(state: &StaticSolution) -> [f64; 3] {
-    let n = state.u.len();
-    [
-        state.u[n - 6] + 0.0,
-        state.u[n - 5] + 0.0,
-        state.u[n - 4] + 0.0,
-    ]
-}
-
 /// The default speed range of a Campbell diagram: 0 to 1.2 x the case's
 /// speed, 25 speeds.
 pub fn default_range(case: &Case) -> RpmRange {
@@ -153,76 +91,21 @@ pub fn modes_csv(modes: &[Mode]) -> String {
     s
 }
 
-/// The structural-model choices a result was made with (case keys that
-/// choose physics): `structure.linearise_about`, and whether a tension-centre
-/// offset and a tension radius of gyration k_A were given (null: the default,
-/// the shear centre and √(polar_inertia / mass)).
-pub fn structure_json(case: &Case) -> Value {
-    let b = &case.blade;
-    let offset = b.tension_center_offset.iter().any(|&t| t != 0.0);
-    json!({
-        "linearise_about": case.structure.linearise_about.name(),
-        "initial_stress": "all six resultants (axial, shear, torque, bending)",
-        "tension_center_offset_m": if offset { json!(b.tension_center_offset) } else { Value::Null },
-        "tension_radius_of_gyration_m": b.tension_radius_of_gyration.as_ref().map(|k| json!(k)),
-    })
-}
-
-/// The JSON document of `modes --json`: the modes about `state` at `omega`.
-pub fn modes_json(case: &Case, omega: f64, state: &StaticSolution, modes: &[Mode]) -> Value {
-    let t = tip(state);
-    let modes: Vec<_> = modes
-        .iter()
-        .map(|m| {
-            json!({
-                "index": m.index,
-                "frequency_hz": m.frequency_hz,
-                "per_rev": m.per_rev,
-                "kind": m.kind,
-                "energy": m.energy,
-            })
-        })
-        .collect();
-    json!({
-        "name": case.name,
-        "omega": omega,
-        "rpm": omega * RPM,
-        "state": state_note(case),
-        "structure": structure_json(case),
-        "static": {
-            "iterations": state.iterations,
-            "tip_deflection_m": {"x": t[0], "y": t[1], "z": t[2]},
-        },
-        "modes": modes,
-    })
-}
-
 pub fn modes(case: &Case, count: usize, as_json: bool, csv: Option<&Path>) -> anyhow::Result<()> {
-    let model = BeamModel::from_case(case);
-    let omega = case.operating.omega;
-    let airfoils = liftprop::airfoil::load(case)?;
-    let a = modal::natural_modes_about(&model, state_at(case, &airfoils, &model, omega)?, count)?;
-    if let Some(w) = method_warning(&a.method) {
+    let run = liftprop::analyses::modes(case, count)?;
+    for w in &run.warnings {
         errln!("warning: {w}");
     }
-    if a.modes.len() < count {
-        errln!(
-            "warning: --count {count}: the model has {} free DOFs ({} elements), so it has only \
-             {} modes; all of them are listed",
-            model.dofs(),
-            model.elements().len(),
-            a.modes.len()
-        );
-    }
+    let (omega, a) = (run.omega, &run.analysis);
     let note = state_note(case);
     if let Some(path) = csv {
         std::fs::write(path, modes_csv(&a.modes))
             .with_context(|| format!("writing {}", path.display()))?;
     }
-    let t = tip(&a.state);
+    let t = liftprop::analyses::tip_of(&a.state);
     if as_json {
-        let v = modes_json(case, omega, &a.state, &a.modes);
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        let doc = liftprop::schema::ModesDoc::new(case, omega, &a.state, &a.modes);
+        outln!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
     outln!(
@@ -260,21 +143,12 @@ pub fn modes(case: &Case, count: usize, as_json: bool, csv: Option<&Path>) -> an
     Ok(())
 }
 
-/// A computed Campbell diagram: the speeds (rpm and rad/s) and the tracked modes.
-pub struct Diagram {
-    pub rpm: Vec<f64>,
-    pub omegas: Vec<f64>,
-    pub campbell: Campbell,
-}
-
 /// The Campbell diagram over `range` (a progress bar on stderr when it is a
 /// terminal).
 pub fn diagram(case: &Case, range: &RpmRange, count: usize) -> anyhow::Result<Diagram> {
-    let model = BeamModel::from_case(case);
     let rpm = range.values();
-    let omegas: Vec<f64> = rpm.iter().map(|r| r / RPM).collect();
-    let bar = if std::io::stderr().is_terminal() && omegas.len() > 1 {
-        let b = indicatif::ProgressBar::new(omegas.len() as u64);
+    let bar = if std::io::stderr().is_terminal() && rpm.len() > 1 {
+        let b = indicatif::ProgressBar::new(rpm.len() as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(
                 "campbell {bar:40} {pos}/{len} speeds {elapsed}",
@@ -292,69 +166,29 @@ pub fn diagram(case: &Case, range: &RpmRange, count: usize) -> anyhow::Result<Di
             b.set_position(k);
         }
     };
-    let airfoils = liftprop::airfoil::load(case)?;
-    let c = modal::campbell_with(
-        &model,
-        &omegas,
-        count,
-        &|w| state_at(case, &airfoils, &model, w),
-        &tick,
-    );
+    let d = liftprop::analyses::diagram(case, &rpm, count, &tick);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    Ok(Diagram {
-        rpm,
-        omegas,
-        campbell: c?,
-    })
+    Ok(d?)
 }
 
-impl Diagram {
-    /// Speeds at which the dense eigensolver had to stand in, for stderr.
-    pub fn warnings(&self) -> Vec<String> {
-        let slow = &self.campbell.dense_fallbacks;
-        match slow.first() {
-            None => Vec::new(),
-            Some((w, why)) => vec![format!(
-                "Campbell diagram: the Krylov eigensolver could not certify its result at {} of \
-                 {} speeds (first at {:.0} rpm: {why}); the dense eigensolver stood in there",
-                slow.len(),
-                self.omegas.len(),
-                w * RPM
-            )],
-        }
+/// The diagram as CSV: one row per speed, one column per tracked mode.
+pub fn diagram_csv(d: &Diagram) -> String {
+    let c = &d.campbell;
+    let mut s = String::from("rpm,omega_rad_s");
+    for (i, m) in c.modes.iter().enumerate() {
+        s.push_str(&format!(",mode{}_{}_hz", i + 1, m.kind));
     }
-
-    /// The diagram as CSV: one row per speed, one column per tracked mode.
-    pub fn csv(&self) -> String {
-        let c = &self.campbell;
-        let mut s = String::from("rpm,omega_rad_s");
-        for (i, m) in c.modes.iter().enumerate() {
-            s.push_str(&format!(",mode{}_{}_hz", i + 1, m.kind));
+    s.push('\n');
+    for (k, r) in d.rpm.iter().enumerate() {
+        s.push_str(&format!("{r},{}", d.omegas[k]));
+        for m in &c.modes {
+            s.push_str(&format!(",{}", m.frequency_hz[k]));
         }
         s.push('\n');
-        for (k, r) in self.rpm.iter().enumerate() {
-            s.push_str(&format!("{r},{}", self.omegas[k]));
-            for m in &c.modes {
-                s.push_str(&format!(",{}", m.frequency_hz[k]));
-            }
-            s.push('\n');
-        }
-        s
     }
-
-    /// The JSON document of `campbell --json`.
-    pub fn json(&self, case: &Case) -> Value {
-        json!({
-            "name": case.name,
-            "rpm": self.rpm,
-            "omega": self.omegas,
-            "state": state_note(case),
-            "structure": structure_json(case),
-            "modes": self.campbell.modes,
-        })
-    }
+    s
 }
 
 pub fn campbell(
@@ -370,10 +204,12 @@ pub fn campbell(
     }
     let note = state_note(case);
     if let Some(path) = csv {
-        std::fs::write(path, d.csv()).with_context(|| format!("writing {}", path.display()))?;
+        std::fs::write(path, diagram_csv(&d))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if as_json {
-        outln!("{}", serde_json::to_string_pretty(&d.json(case))?);
+        let doc = liftprop::schema::CampbellDoc::new(case, &d);
+        outln!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
     let (rpm, c) = (&d.rpm, &d.campbell);

@@ -1,33 +1,16 @@
 //! What the dynamic-response commands (`harmonic`, `transient`, `compare`)
-//! share: the pipeline up to the natural modes about the steady state, and
-//! the JSON and table forms of a periodic response (mean and harmonics of
-//! the tip and r75 deflections and of the root loads).
+//! share: the rotation check and the table forms of a periodic response
+//! (mean and harmonics of the tip and r75 deflections and of the root
+//! loads); their JSON forms are the library's [`liftprop::schema`].
 
-use liftprop::airfoil::AirfoilModel;
-use liftprop::beam::BeamModel;
 use liftprop::case::Case;
 use liftprop::inflow::Harmonics;
-use liftprop::modal::Mode;
-use liftprop::steady::SteadyElastic;
-use serde_json::{Value, json};
+
+pub use liftprop::analyses::Setup;
+pub use liftprop::schema::{Periodic, ROOT_LOADS};
 
 use crate::BadInput;
 use crate::table::Table;
-
-/// Natural modes about the steady state used for Rayleigh damping (and, in
-/// `harmonic`, the resonance warnings and the damped aeroelastic modes).
-pub const MODE_COUNT: usize = 10;
-
-/// Root load components: (JSON name, table label, index into the internal
-/// loads [F_x, F_y, F_z, M_x, M_y, M_z], unit).
-pub const ROOT_LOADS: [(&str, &str, usize, &str); 6] = [
-    ("flap_bending", "flap bending M_y", 4, "N m"),
-    ("lag_bending", "lag bending M_z", 5, "N m"),
-    ("torque", "torque M_x", 3, "N m"),
-    ("radial_force", "radial force F_x", 0, "N"),
-    ("flap_shear", "flap shear F_z", 2, "N"),
-    ("lag_shear", "lag shear F_y", 1, "N"),
-];
 
 /// Exit 2 unless the case rotates: `command` needs it, `why` says why.
 pub fn need_rotation(case: &Case, command: &str, why: &str) -> Result<(), BadInput> {
@@ -37,123 +20,6 @@ pub fn need_rotation(case: &Case, command: &str, why: &str) -> Result<(), BadInp
         )));
     }
     Ok(())
-}
-
-/// The steady aeroelastic state and the natural modes about it: what every
-/// dynamic response starts from.
-pub struct Setup {
-    pub airfoils: Vec<AirfoilModel>,
-    pub model: BeamModel,
-    pub state: SteadyElastic,
-    pub modes: Vec<Mode>,
-    /// How the modes were found.
-    pub eigen_method: liftprop::modal::EigenMethod,
-}
-
-impl Setup {
-    pub fn new(case: &Case) -> anyhow::Result<Setup> {
-        let airfoils = liftprop::airfoil::load(case)?;
-        let model = BeamModel::from_case(case);
-        let state = liftprop::steady::elastic(
-            case,
-            &airfoils,
-            &model,
-            liftprop::steady::ElasticOptions::default(),
-        )?;
-        let modal = liftprop::modal::natural_modes_about(
-            &model,
-            state.structure.clone(),
-            MODE_COUNT.min(model.dofs()),
-        )?;
-        Ok(Setup {
-            airfoils,
-            model,
-            state,
-            modes: modal.modes,
-            eigen_method: modal.method,
-        })
-    }
-
-    /// The warnings of the steady state, for stderr.
-    pub fn warnings(&self) -> Vec<String> {
-        let mut w: Vec<String> = self
-            .state
-            .aero
-            .warnings
-            .iter()
-            .map(|w| format!("steady state: {w}"))
-            .collect();
-        w.extend(crate::modes::method_warning(&self.eigen_method).map(|x| format!("modes: {x}")));
-        w
-    }
-}
-
-/// The tip, r75 and root signals of a periodic response (harmonic or
-/// transient): the six DOFs at the tip and at 75 % radius, and the root
-/// loads [F_x, F_y, F_z, M_x, M_y, M_z].
-#[derive(Clone, Copy)]
-pub struct Periodic<'a> {
-    pub tip: &'a [Harmonics; 6],
-    pub r75: &'a [Harmonics; 6],
-    pub root: &'a [Harmonics; 6],
-}
-
-impl<'a> Periodic<'a> {
-    /// The harmonic orders 1..n.
-    pub fn orders(&self) -> Vec<usize> {
-        (1..=self.tip[2].amplitudes.len()).collect()
-    }
-
-    /// `tip`, `r75` and `root_loads` of the JSON documents.
-    pub fn json_fields(&self, into: &mut serde_json::Map<String, Value>) {
-        into.insert("tip".into(), dofs(self.tip));
-        into.insert("r75".into(), dofs(self.r75));
-        into.insert("root_loads".into(), root_loads(self.root));
-    }
-}
-
-/// Amplitudes |x̂_i|.
-pub fn amplitudes(h: &Harmonics) -> Vec<f64> {
-    h.amplitudes.iter().map(|a| a.norm()).collect()
-}
-
-/// Phases arg x̂_i in degrees: x = mean + Σ |x̂_i| cos(iΨ + phase_i).
-pub fn phases_deg(h: &Harmonics) -> Vec<f64> {
-    h.amplitudes.iter().map(|a| a.arg().to_degrees()).collect()
-}
-
-/// `{mean, amplitude, phase_deg}` of a periodic signal.
-pub fn signal(h: &Harmonics) -> Value {
-    json!({
-        "mean": h.mean,
-        "amplitude": amplitudes(h),
-        "phase_deg": phases_deg(h),
-    })
-}
-
-/// `{mean, amplitude, phase_deg, alternating}` of a periodic load.
-pub fn load_signal(h: &Harmonics) -> Value {
-    let mut v = signal(h);
-    v["alternating"] = json!(h.alternating());
-    v
-}
-
-/// u_z, u_y, θ_x of the six DOFs.
-pub fn dofs(d: &[Harmonics; 6]) -> Value {
-    json!({
-        "u_z": signal(&d[2]),
-        "u_y": signal(&d[1]),
-        "theta_x": signal(&d[3]),
-    })
-}
-
-/// `root_loads`: one load signal per component of [`ROOT_LOADS`].
-pub fn root_loads(root: &[Harmonics; 6]) -> Value {
-    let mut m = serde_json::Map::new();
-    for (name, _, c, _) in ROOT_LOADS {
-        m.insert(name.to_string(), load_signal(&root[c]));
-    }
-    Value::Object(m)
 }
 
 /// A phase in degrees for a table cell ("-" for a vanishing amplitude).

@@ -13,10 +13,10 @@ use anyhow::Context;
 use liftprop::case::Case;
 use liftprop::harmonic::HarmonicOptions;
 use liftprop::inflow::Harmonics;
+use liftprop::schema::run::{Crossing, Margin, RunParts};
+use liftprop::schema::{self, Summary};
 use liftprop::transient::TransientResponse;
-use serde_json::{Value, json};
 
-use crate::compare::{self, Compared};
 use crate::harmonic::{self, Results};
 use crate::modes::{self, Diagram};
 use crate::periodic::{self, ROOT_LOADS, Setup};
@@ -137,7 +137,7 @@ fn write(run: &Run, dir: &Path, png: bool) -> anyhow::Result<Vec<String>> {
         ("sections.csv".into(), sections_csv(run)),
         ("span.csv".into(), span_csv(run)),
         ("modes.csv".into(), modes::modes_csv(&run.setup.modes)),
-        ("campbell.csv".into(), run.diagram.csv()),
+        ("campbell.csv".into(), modes::diagram_csv(&run.diagram)),
         ("harmonics.csv".into(), harmonics_csv(run)),
         ("time_history.csv".into(), time_history_csv(run)),
     ];
@@ -171,65 +171,37 @@ fn write(run: &Run, dir: &Path, png: bool) -> anyhow::Result<Vec<String>> {
 }
 
 /// The natural modes' margins to the nearest nP line.
-fn margins(run: &Run) -> Vec<Value> {
-    run.setup
-        .modes
-        .iter()
-        .filter_map(|m| {
-            let p = m.per_rev?;
-            let n = p.round().max(1.0);
-            Some(json!({
-                "index": m.index,
-                "kind": m.kind,
-                "frequency_hz": m.frequency_hz,
-                "per_rev": p,
-                "nearest_np": n as usize,
-                "delta_per_rev": p - n,
-                "margin_percent": 100.0 * (p - n) / n,
-            }))
-        })
-        .collect()
+fn margins(run: &Run) -> Vec<Margin> {
+    schema::run::margins(&run.setup.modes)
 }
 
-fn summary(run: &Run, files: &[String]) -> Value {
-    let case = run.case;
-    let compared = Compared {
-        aero: AeroArg::Full,
-        h: &run.h.r,
-        h_elapsed: run.h.elapsed,
-        t: &run.t,
-        t_elapsed: run.t_elapsed,
+fn summary(run: &Run, files: &[String]) -> Summary {
+    let crossings = figures::crossings(run)
+        .iter()
+        .map(|c| Crossing {
+            mode: c.track + 1,
+            kind: figures::kind_at_operating_speed(run, c.track),
+            order: c.order,
+            rpm: c.rpm,
+            frequency_hz: c.frequency_hz,
+        })
+        .collect();
+    let parts = RunParts {
+        setup: &run.setup,
+        diagram: &run.diagram,
+        harmonic: &run.h,
+        transient: &run.t,
+        transient_elapsed: run.t_elapsed,
     };
-    json!({
-        "name": case.name,
-        "source": run.origin,
-        "version": env!("CARGO_PKG_VERSION"),
-        "excitation": run.h.r.excitation.name(),
-        "steady": crate::steady::elastic_json(case, &run.setup.state),
-        "modes": modes::modes_json(
-            case,
-            case.operating.omega,
-            &run.setup.state.structure,
-            &run.setup.modes,
-        ),
-        "frequency_margins": margins(run),
-        "resonance_crossings": figures::crossings(run)
-            .iter()
-            .map(|c| json!({
-                "mode": c.track + 1,
-                "kind": figures::kind_at_operating_speed(run, c.track),
-                "order": c.order,
-                "rpm": c.rpm,
-                "frequency_hz": c.frequency_hz,
-            }))
-            .collect::<Vec<_>>(),
-        "campbell": run.diagram.json(case),
-        "harmonic": harmonic::to_json(case, &run.h),
-        "transient": transient::to_json(case, AeroArg::Full, &run.t, run.t_elapsed, &[]),
-        "compare": compare::to_json(case, &compared, &[]),
-        "warnings": run.warnings,
-        "files": files,
-    })
+    Summary::new(
+        run.case,
+        run.origin,
+        env!("CARGO_PKG_VERSION"),
+        parts,
+        crossings,
+        &run.warnings,
+        files,
+    )
 }
 
 fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> {
@@ -607,16 +579,8 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
     let closest = margins(run)
         .into_iter()
         // The lines that excitation reaches (as drawn in the Campbell diagram).
-        .filter(|m| {
-            m["margin_percent"].is_number()
-                && m["nearest_np"]
-                    .as_u64()
-                    .is_some_and(|n| n as usize <= figures::CAMPBELL_LINES)
-        })
-        .min_by(|x, y| {
-            let v = |m: &Value| m["margin_percent"].as_f64().unwrap_or(f64::INFINITY).abs();
-            v(x).total_cmp(&v(y))
-        });
+        .filter(|m| m.margin_percent.is_finite() && m.nearest_np <= figures::CAMPBELL_LINES)
+        .min_by(|x, y| x.margin_percent.abs().total_cmp(&y.margin_percent.abs()));
     let root_flap = &r.root[4];
     let mut key = vec![
         vec!["thrust T".into(), f(a.thrust, 2), "N".into()],
@@ -656,11 +620,11 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
             ),
             format!(
                 "mode {} ({}) at {} per rev, {:+.1} % from {}P",
-                m["index"],
-                m["kind"].as_str().unwrap_or(""),
-                f(m["per_rev"].as_f64().unwrap_or(f64::NAN), 3),
-                m["margin_percent"].as_f64().unwrap_or(f64::NAN),
-                m["nearest_np"]
+                m.index,
+                m.kind,
+                f(m.per_rev, 3),
+                m.margin_percent,
+                m.nearest_np
             ),
             "-".into(),
         ]);
@@ -745,13 +709,13 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
         .zip(&run.setup.modes)
         .map(|(m, mode)| {
             vec![
-                m["index"].to_string(),
-                m["kind"].as_str().unwrap_or("").to_string(),
-                f(m["frequency_hz"].as_f64().unwrap_or(f64::NAN), 2),
-                f(m["per_rev"].as_f64().unwrap_or(f64::NAN), 3),
-                format!("{}P", m["nearest_np"]),
-                f(m["delta_per_rev"].as_f64().unwrap_or(f64::NAN), 3),
-                format!("{:+.1}", m["margin_percent"].as_f64().unwrap_or(f64::NAN)),
+                m.index.to_string(),
+                m.kind.to_string(),
+                f(m.frequency_hz, 2),
+                f(m.per_rev, 3),
+                format!("{}P", m.nearest_np),
+                f(m.delta_per_rev, 3),
+                format!("{:+.1}", m.margin_percent),
                 format!(
                     "{:.0} / {:.0} / {:.0}",
                     100.0 * mode.energy.flap,
@@ -961,7 +925,7 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
             1e3 * run.t_elapsed
         );
         let rows: Vec<Vec<String>> =
-            compare::rows(harmonic::periodic(r), transient::periodic(&run.t))
+            schema::compare::rows(harmonic::periodic(r), transient::periodic(&run.t))
                 .into_iter()
                 .map(|x| {
                     let digits = if x.unit == "°" {

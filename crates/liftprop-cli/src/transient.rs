@@ -4,14 +4,10 @@
 
 use clap::ValueEnum;
 use liftprop::case::Case;
-use liftprop::transient::{self, Aero, TransientOptions, TransientResponse};
-use serde_json::{Value, json};
+use liftprop::transient::{Aero, TransientOptions, TransientResponse};
 
 use crate::BadInput;
 use crate::periodic::{self, Periodic, Setup};
-
-/// Fewest time steps per revolution `--steps` accepts.
-pub const MIN_STEPS: usize = 36;
 
 /// `--aero`: the aerodynamics of the time marching.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -32,13 +28,6 @@ impl AeroArg {
         }
     }
 
-    pub fn name(self) -> &'static str {
-        match self {
-            AeroArg::Full => "full",
-            AeroArg::Linear => "linear",
-        }
-    }
-
     fn description(self) -> &'static str {
         match self {
             AeroArg::Full => "full (polars: c_l, c_d, c_m at the instantaneous α, Re, M)",
@@ -53,25 +42,8 @@ pub fn options(
     aero: AeroArg,
     steps: Option<usize>,
 ) -> Result<TransientOptions, BadInput> {
-    let mut options = TransientOptions::from_case(case);
-    options.aero = aero.aero();
-    if let Some(n) = steps {
-        let h = options.harmonics;
-        if n < MIN_STEPS {
-            return Err(BadInput(format!(
-                "--steps {n}: expected at least {MIN_STEPS} time steps per revolution"
-            )));
-        }
-        if n <= 2 * h {
-            return Err(BadInput(format!(
-                "--steps {n}: {n} steps per revolution cannot resolve analysis.harmonics = \
-                 {h} harmonics; expected more than 2 x harmonics = {} steps",
-                2 * h
-            )));
-        }
-        options.steps_per_revolution = n;
-    }
-    Ok(options)
+    liftprop::analyses::transient_options(case, aero.aero(), steps, "--steps")
+        .map_err(crate::harmonic::bad_input)
 }
 
 /// The transient response about the steady state of `setup`, and the
@@ -81,25 +53,12 @@ pub fn solve(
     setup: &Setup,
     options: TransientOptions,
 ) -> anyhow::Result<(TransientResponse, f64)> {
-    let t = std::time::Instant::now();
-    let r = transient::solve(
-        case,
-        &setup.airfoils,
-        &setup.model,
-        &setup.state,
-        &setup.modes,
-        options,
-    )?;
-    Ok((r, t.elapsed().as_secs_f64()))
+    Ok(liftprop::analyses::transient_solve(case, setup, options)?)
 }
 
 /// The tip, r75 and root signals of a transient response.
 pub fn periodic(r: &TransientResponse) -> Periodic<'_> {
-    Periodic {
-        tip: &r.tip,
-        r75: &r.r75,
-        root: &r.root,
-    }
+    Periodic::transient(r)
 }
 
 /// Exit 2 unless the case rotates.
@@ -121,54 +80,12 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
     }
     let (r, elapsed) = solve(case, &setup, options)?;
     if as_json {
-        let v = to_json(case, aero, &r, elapsed, &warnings);
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        let doc = liftprop::schema::Transient::new(case, aero.aero(), &r, elapsed, &warnings);
+        outln!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         print_tables(case, aero, &r, elapsed)?;
     }
     Ok(())
-}
-
-/// The JSON document of `transient --json`.
-pub fn to_json(
-    case: &Case,
-    aero: AeroArg,
-    r: &TransientResponse,
-    elapsed: f64,
-    warnings: &[String],
-) -> Value {
-    let p = periodic(r);
-    let steps = r.steps_per_revolution;
-    let history: Vec<Value> = r
-        .tip_history
-        .iter()
-        .enumerate()
-        .map(|(j, u)| {
-            json!({
-                "psi_deg": 360.0 * (j + 1) as f64 / steps as f64,
-                "u_x": u[0],
-                "u_y": u[1],
-                "u_z": u[2],
-            })
-        })
-        .collect();
-    let mut m = serde_json::Map::new();
-    m.insert("name".into(), json!(case.name));
-    m.insert("omega".into(), json!(r.omega));
-    m.insert("rpm".into(), json!(r.omega * 30.0 / std::f64::consts::PI));
-    m.insert("aero".into(), json!(aero.name()));
-    m.insert("steps_per_revolution".into(), json!(steps));
-    m.insert("harmonics".into(), json!(p.orders()));
-    p.json_fields(&mut m);
-    m.insert("excitation".into(), json!(r.excitation.name()));
-    m.insert("revolutions".into(), json!(r.revolutions));
-    m.insert("converged".into(), json!(r.converged));
-    m.insert("change".into(), json!(r.change));
-    m.insert("newton_iterations".into(), json!(r.newton_iterations));
-    m.insert("tip_history".into(), Value::Array(history));
-    m.insert("warnings".into(), json!(warnings));
-    m.insert("elapsed_s".into(), json!(elapsed));
-    Value::Object(m)
 }
 
 /// The run in one line: aerodynamics, steps, revolutions, change.

@@ -15,6 +15,7 @@
 
 pub mod aero;
 pub mod airfoil;
+pub mod analyses;
 pub mod banded;
 pub mod beam;
 pub mod case;
@@ -24,6 +25,7 @@ pub mod interp;
 pub mod loads;
 pub mod modal;
 pub mod pipeline;
+pub mod schema;
 pub mod steady;
 pub mod sweep;
 pub mod transient;

@@ -721,6 +721,12 @@ impl PointError {
         )
     }
 
+    /// The error of a failed pipeline stage, with the failing solver's
+    /// iterations and residual where it gives them.
+    pub fn from_pipeline(e: &PipelineError) -> PointError {
+        PointError::pipeline(e)
+    }
+
     fn pipeline(e: &PipelineError) -> PointError {
         let message = e.to_string();
         let beam = |b: &BeamError| match b {
