@@ -80,14 +80,14 @@ struct Run<'a> {
     warnings: Vec<String>,
 }
 
-pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> anyhow::Result<()> {
+/// The analyses of the run, the progress shown on `progress`.
+fn compute<'a>(case: &'a Case, origin: &'a str, progress: &Progress) -> anyhow::Result<Run<'a>> {
     periodic::need_rotation(
         case,
         "run",
         "the dynamic response is excited at multiples of the rotor speed",
     )?;
     let t_options = transient::options(case, AeroArg::Full, None)?;
-    let progress = Progress::new(5);
     progress.step("steady state and modes");
     let setup = Setup::new(case)?;
     progress.step("Campbell diagram");
@@ -117,6 +117,26 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         t_elapsed,
         warnings,
     };
+    Ok(run)
+}
+
+/// The whole analysis of `case` (read from `origin`) into the report folder
+/// `dir`, as `liftprop run` writes it but without printing anything:
+/// returns the document of `summary.json`.
+pub fn write_folder(case: &Case, origin: &str, dir: &Path, png: bool) -> anyhow::Result<Summary> {
+    periodic::need_rotation(
+        case,
+        "report",
+        "the dynamic response is excited at multiples of the rotor speed",
+    )?;
+    let run = compute(case, origin, &Progress(None))?;
+    let files = write(&run, dir, png)?;
+    Ok(summary(&run, &files))
+}
+
+pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> anyhow::Result<()> {
+    let progress = Progress::new(5);
+    let run = compute(case, origin, &progress)?;
     let files = write(&run, dir, png)?;
     progress.finish();
     for w in &run.warnings {

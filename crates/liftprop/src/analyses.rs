@@ -72,18 +72,18 @@ impl From<BeamError> for AnalysisError {
 }
 
 impl AnalysisError {
-    /// The failing solver's iterations (or revolutions) and last residual,
-    /// where it gives them (as a sweep's error columns hold them).
-    pub fn iterations_residual(&self) -> (Option<u64>, Option<f64>) {
+    /// The error as a sweep records it (kind, one-line message, the failing
+    /// solver's iterations and last residual where it gives them); `None`
+    /// for a bad option or polar (bad input rather than a failed analysis).
+    pub fn point_error(&self) -> Option<crate::sweep::PointError> {
         let pipeline = match self {
-            AnalysisError::Options(_) | AnalysisError::Airfoil(_) => return (None, None),
+            AnalysisError::Options(_) | AnalysisError::Airfoil(_) => return None,
             AnalysisError::Steady(e) => PipelineError::Steady(e.clone()),
             AnalysisError::Modes(e) => PipelineError::Modes(e.clone()),
             AnalysisError::Harmonic(e) => PipelineError::Harmonic(e.clone()),
             AnalysisError::Transient(e) => PipelineError::Transient(e.clone()),
         };
-        let p = crate::sweep::PointError::from_pipeline(&pipeline);
-        (p.iterations, p.residual)
+        Some(crate::sweep::PointError::from_pipeline(&pipeline))
     }
 }
 

@@ -1,0 +1,334 @@
+//! `liftprop`: steady and dynamic blade loads of lifting propellers in forward
+//! flight, from the command line. A thin layer over the `liftprop` library.
+//!
+//! The binary's `main` is [`main`]; the library form exists so that the
+//! Python package can write the same report folder ([`report::write_folder`]).
+
+// First: the output macros are used by every module after it.
+#[macro_use]
+mod out;
+
+mod check;
+mod compare;
+mod harmonic;
+mod modes;
+mod periodic;
+mod plots;
+mod polars;
+mod records;
+pub mod report;
+mod steady;
+mod sweep;
+mod table;
+mod transient;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use liftprop::case::{Case, CaseError, Document, EXAMPLE_ORIGIN, EXAMPLE_TOML, Format, Override};
+
+/// Rapid dynamic load estimation for lifting propellers in forward flight.
+///
+/// Every analysis command takes an optional CASE file (TOML, JSON or YAML, by
+/// extension); without one it uses the built-in example propeller
+/// (`liftprop example` prints it). Exit codes: 0 success, 1 analysis failure,
+/// 2 bad input or usage.
+#[derive(Debug, Parser)]
+#[command(name = "liftprop", version, about, long_about, max_term_width = 100)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the built-in example case to stdout.
+    Example {
+        /// Output format (TOML keeps the comments that explain each number).
+        #[arg(long, value_enum, default_value_t = OutFormat::Toml)]
+        format: OutFormat,
+    },
+    /// Validate a case and print its derived quantities (μ, μ_z, tip Mach, solidity, mass, mesh).
+    Check(CaseArgs),
+    /// Run XFOIL over a Re x Mach grid, in parallel, into cached polar files
+    /// (with a manifest of the angles XFOIL did not converge).
+    Polars(polars::PolarsArgs),
+    /// Steady aeroelastic equilibrium (3): blade element theory with the uniform
+    /// inflow of (28) and Prandtl loss on the elastic blade; thrust, torque,
+    /// power, deflections, twist, internal loads and the section table.
+    Steady {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Aerodynamics of the undeformed blade only.
+        #[arg(long)]
+        rigid: bool,
+    },
+    /// Natural modes of the blade about its centrifugally loaded static state
+    /// (frequency, per revolution, flap/lag/torsion/axial energy shares).
+    Modes {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Number of modes.
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u16).range(1..=500))]
+        count: u16,
+        /// Also write the table as CSV to this file.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+    },
+    /// Natural frequencies over a rotor-speed range, each mode tracked by its
+    /// shape (Campbell diagram).
+    Campbell {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Rotor speeds START:END:COUNT in rpm [default: 0 to 1.2 x the case's speed, 25 speeds].
+        #[arg(long, value_name = "A:B:N", value_parser = modes::RpmRange::parse)]
+        rpm: Option<modes::RpmRange>,
+        /// Number of tracked modes.
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(1..=200))]
+        count: u16,
+        /// Also write the diagram as CSV to this file.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+    },
+    /// Frequency-domain dynamic response (the paper's method).
+    ///
+    /// The periodic blade response to the oblique inflow, harmonic by harmonic
+    /// (1P..nP), about the steady aeroelastic state: deflections and phases,
+    /// DEF75 (44), the 1P dynamic magnification beside the estimate (45), root
+    /// and hub loads, damped aeroelastic modes, the transfer function of u_z at
+    /// 75 % radius (in the JSON). Needs rotation.
+    Harmonic {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Number of harmonics n (1P..nP) [default: the case's analysis.harmonics].
+        #[arg(long, value_name = "N")]
+        harmonics: Option<usize>,
+    },
+    /// Time-marching reference: the blade integrated over revolutions.
+    ///
+    /// Newmark's average acceleration with the nonlinear section aerodynamics
+    /// at the instantaneous azimuth, started from the steady aeroelastic state
+    /// and run until one revolution repeats the one before; the last
+    /// revolution is Fourier-analysed into the form of the `harmonic` result
+    /// (tip and 75 % radius deflections, root loads). Needs rotation.
+    Transient {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        run: TransientArgs,
+    },
+    /// Harmonic vs transient response side by side, with deviations.
+    ///
+    /// Both about the same steady state: the 1P amplitudes and phases of the
+    /// tip and 75 % radius deflections and the root loads, the deviation of the
+    /// transient from the harmonic result in percent, and the times both took.
+    /// Needs rotation.
+    Compare {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        run: TransientArgs,
+    },
+    /// The whole analysis into a report folder: summary.json, CSV tables, SVG
+    /// plots and one self-contained report.html.
+    ///
+    /// Steady state, natural modes, Campbell diagram (0 to 1.2 x the
+    /// operating speed), harmonic response with damped aeroelastic modes and
+    /// transfer functions, transient reference (full polars) and the
+    /// harmonic-vs-transient comparison. Existing files in DIR are
+    /// overwritten. `--json` prints summary.json on stdout. Needs rotation.
+    Run {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Output directory (created).
+        #[arg(
+            short = 'o',
+            long = "output",
+            value_name = "DIR",
+            default_value = "liftprop-report"
+        )]
+        output: PathBuf,
+        /// Also write PNG versions of the plots (rendered with the embedded
+        /// DejaVu Sans font).
+        #[arg(long)]
+        png: bool,
+    },
+    /// Design sweep: many design points of the case on all cores, one row
+    /// per point.
+    ///
+    /// Points from a grid (--grid, --list), a CSV file (--points) or a Latin
+    /// hypercube (--lhs), each a set of --set overrides of the case; the
+    /// polars and, while no structural key varies, the beam model are
+    /// reused, and each point starts from its nearest finished neighbour.
+    /// Writes Parquet or CSV (by the extension of -o; CSV on stdout without
+    /// it) with the design values, the metrics of --analysis, or the error
+    /// of a failed point. Exit code 1 when some points failed (the file
+    /// holds them too).
+    Sweep(sweep::SweepArgs),
+}
+
+/// Options of the time marching (`transient`, `compare`).
+#[derive(Debug, Args)]
+struct TransientArgs {
+    /// Aerodynamics of the time marching: `full`, the polars with drag and
+    /// moment; `linear`, the harmonic method's own approximations.
+    #[arg(long, value_enum, default_value_t = transient::AeroArg::Full)]
+    aero: transient::AeroArg,
+    /// Time steps per revolution (at least 36 and more than 2 x analysis.harmonics) [default: 360].
+    #[arg(long, value_name = "N")]
+    steps: Option<usize>,
+}
+
+/// Arguments shared by every command that reads a case.
+#[derive(Debug, Args)]
+struct CaseArgs {
+    /// Case file (.toml, .json, .yaml/.yml); the built-in example when omitted.
+    case: Option<PathBuf>,
+    /// Override a case key before validation, e.g. `--set operating.v_inf=25` or
+    /// `--set blade.chord[3]=0.09` (repeatable; the value is read as TOML).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+    /// Print one JSON document on stdout instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum OutFormat {
+    Toml,
+    Json,
+    Yaml,
+}
+
+/// Bad input found by the command line itself (exit code 2, like a bad case).
+#[derive(Debug)]
+struct BadInput(String);
+
+impl std::fmt::Display for BadInput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+fn parse_override(s: &str) -> Result<Override, String> {
+    Override::parse(s).map_err(|e| match e {
+        CaseError::Override { message, .. } => message,
+        other => other.to_string(),
+    })
+}
+
+impl CaseArgs {
+    /// The case and the name it is known by in messages.
+    fn load(&self) -> Result<(Case, String), CaseError> {
+        match &self.case {
+            Some(path) => Ok((
+                Case::load(path, &self.overrides)?,
+                path.display().to_string(),
+            )),
+            None => Ok((Case::example(&self.overrides)?, EXAMPLE_ORIGIN.to_string())),
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Example { format } => {
+            let text = match format {
+                OutFormat::Toml => EXAMPLE_TOML.to_string(),
+                OutFormat::Json | OutFormat::Yaml => {
+                    let doc = Document::parse(EXAMPLE_TOML, Format::Toml, EXAMPLE_ORIGIN)?;
+                    let f = match format {
+                        OutFormat::Json => Format::Json,
+                        _ => Format::Yaml,
+                    };
+                    f.write(doc.table())
+                        .map_err(anyhow::Error::msg)
+                        .context("writing the example")?
+                }
+            };
+            out!("{text}");
+            Ok(())
+        }
+        Command::Check(args) => {
+            let (case, origin) = args.load()?;
+            check::run(&case, &origin, args.json)
+        }
+        Command::Polars(args) => polars::run(&args),
+        Command::Steady { case, rigid } => {
+            let (c, _) = case.load()?;
+            if c.operating.omega <= 0.0 {
+                return Err(BadInput("steady needs rotation: operating.omega is 0".into()).into());
+            }
+            steady::run(&c, rigid, case.json)
+        }
+        Command::Modes { case, count, csv } => {
+            let (c, _) = case.load()?;
+            modes::modes(&c, count as usize, case.json, csv.as_deref())
+        }
+        Command::Campbell {
+            case,
+            rpm,
+            count,
+            csv,
+        } => {
+            let (c, _) = case.load()?;
+            let range = rpm.unwrap_or_else(|| modes::default_range(&c));
+            if range.end == 0.0 && range.count > 1 {
+                return Err(BadInput(
+                    "campbell needs rotation: the case has omega = 0, so give a speed range \
+                     with --rpm A:B:N"
+                        .into(),
+                )
+                .into());
+            }
+            modes::campbell(&c, &range, count as usize, case.json, csv.as_deref())
+        }
+        Command::Harmonic { case, harmonics } => {
+            let (c, _) = case.load()?;
+            harmonic::run(&c, harmonics, case.json)
+        }
+        Command::Transient { case, run } => {
+            let (c, _) = case.load()?;
+            transient::run(&c, run.aero, run.steps, case.json)
+        }
+        Command::Compare { case, run } => {
+            let (c, _) = case.load()?;
+            compare::run(&c, run.aero, run.steps, case.json)
+        }
+        Command::Run { case, output, png } => {
+            let (c, origin) = case.load()?;
+            report::run(&c, &origin, &output, png, case.json)
+        }
+        Command::Sweep(args) => sweep::run(&args),
+    }
+}
+
+/// The command line: parses the arguments, runs the command, returns the
+/// exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = run(cli).and_then(|()| Ok(out::flush_stdout()?));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`liftprop ... | head`): end
+        // quietly, as `cat` does.
+        Err(e)
+            if e.downcast_ref::<out::StdoutError>()
+                .is_some_and(out::StdoutError::is_broken_pipe) =>
+        {
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            errln!("error: {e:#}");
+            if e.downcast_ref::<CaseError>().is_some() || e.downcast_ref::<BadInput>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
