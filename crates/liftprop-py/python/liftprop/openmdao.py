@@ -39,6 +39,10 @@ SCALARS: dict[str, tuple[str, str]] = {
 }
 
 
+#: Inputs that may take either sign (the others must stay >= 0).
+SIGNED = {"twist", "alpha_h", "collective"}
+
+
 def _station_values(doc: dict[str, Any], key: str, n: int) -> np.ndarray:
     section, name = key.split(".")
     v = doc[section].get(name, 0.0)
@@ -206,7 +210,8 @@ class PropellerLoads(om.ExplicitComponent):
             outputs[name] = v.reshape(outputs[name].shape)
 
     def compute_partials(self, inputs, partials, discrete_inputs=None):
-        """Central differences, all points in one parallel batch."""
+        """Central differences, all points in one parallel batch (one-sided
+        where an input that must stay >= 0, e.g. v_inf in hover, sits at 0)."""
         self._input_sizes = {t: inputs[t].size for t in self.options["tables"]}
         base = self._overrides(inputs, discrete_inputs)
         rel = self.options["fd_step"]
@@ -216,19 +221,20 @@ class PropellerLoads(om.ExplicitComponent):
             scale = max(abs(x[k]), float(np.mean(np.abs(x))), 1.0 if name in
                         ("twist", "alpha_h", "collective") else 0.0)
             h = rel * (scale if scale > 0 else 1.0)
-            for sign in (1.0, -1.0):
+            lo = h if name in SIGNED else min(h, max(x[k], 0.0))
+            for dx in (h, -lo):
                 y = x.copy()
-                y[k] += sign * h
+                y[k] += dx
                 p = dict(base)
                 if name in TABLES:
                     p[TABLES[name][0]] = [float(v) for v in y]
                 else:
                     p[SCALARS[name][0]] = float(y[0])
                 points.append(p)
-            steps.append(h)
+            steps.append(h + lo)
         cols = self._batch(points)
-        for j, ((name, k), h) in enumerate(zip(self._variables(), steps)):
+        for j, ((name, k), width) in enumerate(zip(self._variables(), steps)):
             plus, minus = self._values(cols, 2 * j), self._values(cols, 2 * j + 1)
             for out in plus:
-                d = ((plus[out] - minus[out]) / (2.0 * h)).ravel()
+                d = ((plus[out] - minus[out]) / width).ravel()
                 partials[out, name][:, k] = d
