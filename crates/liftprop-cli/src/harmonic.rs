@@ -411,38 +411,56 @@ fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
     out!("{}", periodic::root_load_table(periodic(r)).render());
     outln!();
 
-    // Hub loads.
-    let orders = r.hub.force[0].amplitudes.len();
+    // Hub loads: only the fixed-frame harmonics that reach the hub and that
+    // the computed blade harmonics determine (see `periodic::hub_orders`).
+    let n = r.orders.len();
+    let orders = periodic::hub_orders(case.rotor.blades, n, r.hub.force[0].amplitudes.len());
     let mut header: Vec<String> = [
         format!("hub load ({} blades, fixed frame)", case.rotor.blades),
         "unit".into(),
         "mean".into(),
     ]
     .into();
-    header.extend((1..=orders).map(|i| format!("{i}P")));
+    header.extend(orders.iter().map(|(i, _)| format!("{i}P")));
     let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     let mut numeric = vec![true; hdr.len()];
     numeric[0] = false;
     numeric[1] = false;
     let mut t = Table::new(&hdr, &numeric);
     let rows = [
-        ("force F_x", &r.hub.force[0], "N"),
-        ("force F_y", &r.hub.force[1], "N"),
-        ("force F_z (thrust)", &r.hub.force[2], "N"),
-        ("moment M_x", &r.hub.moment[0], "N m"),
-        ("moment M_y", &r.hub.moment[1], "N m"),
-        ("moment M_z", &r.hub.moment[2], "N m"),
+        ("force F_x", &r.hub.force[0], "N", true),
+        ("force F_y", &r.hub.force[1], "N", true),
+        ("force F_z (thrust)", &r.hub.force[2], "N", false),
+        ("moment M_x", &r.hub.moment[0], "N m", true),
+        ("moment M_y", &r.hub.moment[1], "N m", true),
+        ("moment M_z", &r.hub.moment[2], "N m", false),
     ];
-    for (label, h, unit) in rows {
+    for (label, h, unit, in_plane) in rows {
         let mut row = vec![
             label.to_string(),
             unit.to_string(),
             format!("{:.2}", h.mean),
         ];
-        row.extend(h.amplitudes.iter().map(|a| format!("{:.2}", a.norm())));
+        row.extend(orders.iter().map(|&(m, complete)| {
+            if in_plane && !complete {
+                "—".to_string()
+            } else {
+                h.amplitudes
+                    .get(m - 1)
+                    .map_or("—".to_string(), |a| format!("{:.2}", a.norm()))
+            }
+        }));
         t.row(row);
     }
     out!("{}", t.render());
+    if orders.iter().any(|&(_, complete)| !complete) {
+        outln!(
+            "(only multiples of {}P reach the hub; \"—\": an in-plane {}P needs the blade's {}P, not computed)",
+            case.rotor.blades,
+            n,
+            n + 1
+        );
+    }
     outln!();
 
     // Damped aeroelastic modes.

@@ -379,13 +379,38 @@ pub fn campbell(
     let (rpm, c) = (&d.rpm, &d.campbell);
     outln!("Campbell diagram, natural frequencies in Hz, about the {note}");
     outln!("(modes tracked from speed to speed by their shapes, not sorted by frequency)");
+    // Label each tracked mode by its kind at the case's operating speed (the
+    // nearest speed of the range), as the modes table there shows it; a
+    // mode whose dominant energy changes along the range says so.
+    let omega = case.operating.omega;
+    let at = c.nearest_speed(omega).unwrap_or(0);
+    let mut changes = Vec::new();
+    for (i, m) in c.modes.iter().enumerate() {
+        let mut path: Vec<String> = Vec::new();
+        for (k, kind) in m.kinds.iter().enumerate() {
+            if k == 0 || m.kinds[k - 1] != *kind {
+                path.push(format!("{kind} from {:.0} rpm", rpm[k]));
+            }
+        }
+        if path.len() > 1 {
+            changes.push(format!("mode {}: {}", i + 1, path.join(", ")));
+        }
+    }
+    outln!(
+        "(kinds at {:.0} rpm, the speed of the range nearest the operating speed {:.0} rpm)",
+        rpm.get(at).copied().unwrap_or(0.0),
+        omega * RPM
+    );
+    for line in &changes {
+        outln!("  kind changes along the range: {line}");
+    }
     outln!();
     let mut header = vec!["rpm".to_string(), "1P [Hz]".to_string()];
     header.extend(
         c.modes
             .iter()
             .enumerate()
-            .map(|(i, m)| format!("{} {}", i + 1, m.kind)),
+            .map(|(i, m)| format!("{} {}", i + 1, m.kinds.get(at).copied().unwrap_or(m.kind))),
     );
     let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     let mut tab = Table::new(&hdr, &vec![true; hdr.len()]);

@@ -113,6 +113,21 @@ impl<'a> Periodic<'a> {
 }
 
 /// Amplitudes |x̂_i|.
+/// The fixed-frame hub harmonics worth showing: only multiples of the blade
+/// count reach the hub, and of those only the ones the computed blade
+/// harmonics 1..`n` determine. Returns each order with whether its in-plane
+/// components (F_x, F_y, M_x, M_y) are complete: fixed-frame harmonic m of an
+/// in-plane component comes from blade harmonics m ± 1, of an axial one
+/// (F_z, M_z) from m, so at m = n the in-plane ones would need the blade's
+/// (n + 1)P, which is not computed.
+pub fn hub_orders(blades: usize, n: usize, available: usize) -> Vec<(usize, bool)> {
+    let blades = blades.max(1);
+    (1..=n.min(available))
+        .filter(|m| m % blades == 0)
+        .map(|m| (m, m < n))
+        .collect()
+}
+
 pub fn amplitudes(h: &Harmonics) -> Vec<f64> {
     h.amplitudes.iter().map(|a| a.norm()).collect()
 }

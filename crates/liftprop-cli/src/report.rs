@@ -1052,15 +1052,13 @@ fn hub_table(run: &Run) -> String {
     let r = &run.h.r;
     let blades = run.case.rotor.blades.max(1);
     let n = r.orders.len();
-    let orders: Vec<usize> = (1..=n.min(r.hub.force[0].amplitudes.len()))
-        .filter(|m| m % blades == 0)
-        .collect();
+    let orders = periodic::hub_orders(blades, n, r.hub.force[0].amplitudes.len());
     let mut header = vec![
         format!("hub load ({blades} blades, fixed frame)"),
         "unit".into(),
         "mean".into(),
     ];
-    header.extend(orders.iter().map(|i| format!("{i}P")));
+    header.extend(orders.iter().map(|(i, _)| format!("{i}P")));
     let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     let hub = [
         ("force F_x (downstream)", &r.hub.force[0], "N", true),
@@ -1074,8 +1072,8 @@ fn hub_table(run: &Run) -> String {
         .iter()
         .map(|(label, x, unit, in_plane)| {
             let mut row = vec![label.to_string(), unit.to_string(), f(x.mean, 2)];
-            row.extend(orders.iter().map(|&m| {
-                if *in_plane && m + 1 > n {
+            row.extend(orders.iter().map(|&(m, complete)| {
+                if *in_plane && !complete {
                     "—".into()
                 } else {
                     x.amplitudes

@@ -204,6 +204,20 @@ fn campbell_tracks_modes_over_speed() {
         let s = single["modes"][i]["frequency_hz"].as_f64().unwrap();
         assert!((t - s).abs() < 1e-9 * s, "{t} vs {s}");
     }
+    // Each tracked mode carries its kind at every speed, and at 2000 rpm
+    // that is the kind the single `modes` run gives the mode of the same
+    // frequency (the table labels modes by it, not by their 0-rpm kind).
+    for m in modes {
+        assert_eq!(m["kinds"].as_array().unwrap().len(), 3);
+        let f = m["frequency_hz"][2].as_f64().unwrap();
+        let same = single["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| (s["frequency_hz"].as_f64().unwrap() - f).abs() < 1e-9 * f)
+            .unwrap();
+        assert_eq!(m["kinds"][2], same["kind"]);
+    }
     // Centrifugal stiffening raises the first flap frequency with speed.
     let f1: Vec<f64> = (0..3)
         .map(|k| modes[0]["frequency_hz"][k].as_f64().unwrap())
@@ -339,6 +353,30 @@ fn harmonic_tables() {
     ] {
         assert!(table.contains(needle), "table lacks {needle}:\n{table}");
     }
+    // The hub-load table shows only what reaches the hub and is computed:
+    // for two blades the even orders up to the fifth blade harmonic (2P, 4P);
+    // an in-plane 6P would need the blade's 7P (issue 13).
+    let header = table
+        .lines()
+        .find(|l| l.starts_with("hub load"))
+        .expect("hub load table");
+    let cols: Vec<&str> = header.split_whitespace().collect();
+    assert_eq!(cols[cols.len() - 3..], ["mean", "2P", "4P"], "{header}");
+    let o = liftprop(&["harmonic", "--harmonics", "6"], dir.path());
+    let table = stdout(&o);
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("force F_x"))
+        .expect("F_x row");
+    assert!(
+        row.trim_end().ends_with('—'),
+        "in-plane 6P not marked: {row}"
+    );
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("force F_z"))
+        .expect("F_z row");
+    assert!(!row.contains('—'), "axial 6P is complete: {row}");
 }
 
 /// The `tip` / `r75` / `root_loads` blocks of a harmonic or transient result

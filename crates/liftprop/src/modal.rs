@@ -693,6 +693,10 @@ pub fn natural_modes_about(
 pub struct CampbellMode {
     /// Kind at the first speed.
     pub kind: ModeKind,
+    /// Kind at each speed: a tracked mode keeps its shape family from speed
+    /// to speed, but its dominant energy can change (lag and flap exchange
+    /// energy as centrifugal stiffening moves them apart).
+    pub kinds: Vec<ModeKind>,
     /// Frequency at each speed, Hz.
     pub frequency_hz: Vec<f64>,
 }
@@ -708,6 +712,25 @@ pub struct Campbell {
     /// dense one was used, with the reason.
     #[serde(skip)]
     pub dense_fallbacks: Vec<(f64, KrylovFailure)>,
+}
+
+impl Campbell {
+    /// The index of the speed nearest `omega` (rad/s), `None` without speeds.
+    pub fn nearest_speed(&self, omega: f64) -> Option<usize> {
+        (0..self.omegas.len()).min_by(|&a, &b| {
+            (self.omegas[a] - omega)
+                .abs()
+                .total_cmp(&(self.omegas[b] - omega).abs())
+        })
+    }
+
+    /// The kind of tracked mode `track` at the speed nearest `omega` (rad/s),
+    /// e.g. the operating speed: the kind a designer sees in the modes table
+    /// there, not the kind at the first speed.
+    pub fn kind_near(&self, track: usize, omega: f64) -> Option<ModeKind> {
+        let k = self.nearest_speed(omega)?;
+        self.modes.get(track)?.kinds.get(k).copied()
+    }
 }
 
 /// The Campbell diagram: the lowest `count` modes at each speed, followed
@@ -769,6 +792,7 @@ pub fn campbell_with(
         for mode in first.iter().take(count) {
             tracks.push(CampbellMode {
                 kind: mode.kind,
+                kinds: vec![mode.kind],
                 frequency_hz: vec![mode.frequency_hz],
             });
             shapes.push(mode.shape.clone());
@@ -792,6 +816,7 @@ pub fn campbell_with(
             track_done[t] = true;
             mode_used[j] = true;
             tracks[t].frequency_hz.push(modes[j].frequency_hz);
+            tracks[t].kinds.push(modes[j].kind);
             shapes[t] = modes[j].shape.clone();
         }
     }

@@ -166,22 +166,12 @@ fn crossings_of(rpm: &[f64], tracks: &[&[f64]], lines: usize) -> Vec<Crossing> {
     out
 }
 
-/// The kind of tracked mode `track` at the operating speed: that of the
-/// natural mode about the steady state nearest in frequency there (the
-/// Campbell tracks keep the kind of their first speed, 0 rpm).
+/// The kind of tracked mode `track` at the operating speed (the Campbell
+/// speed nearest it): the kind the modes table shows there.
 pub fn kind_at_operating_speed(run: &Run, track: usize) -> ModeKind {
-    let d = &run.diagram;
-    let m = &d.campbell.modes[track];
-    let f = interpolate(&d.rpm, &m.frequency_hz, run.case.operating.omega * RPM);
-    run.setup
-        .modes
-        .iter()
-        .min_by(|a, b| {
-            (a.frequency_hz - f)
-                .abs()
-                .total_cmp(&(b.frequency_hz - f).abs())
-        })
-        .map_or(m.kind, |x| x.kind)
+    let c = &run.diagram.campbell;
+    c.kind_near(track, run.case.operating.omega)
+        .unwrap_or(c.modes[track].kind)
 }
 
 /// The energy shares of a mode, largest first, those of at least 1 %.
