@@ -1,6 +1,6 @@
 //! `liftprop polars`: runs XFOIL over a Re × Mach grid and caches the polar files.
 //!
-//! What Debian's XFOIL 6.99 does, and how this module copes (DESIGN.md §3.1,
+//! What Debian's XFOIL 6.99 does, and how this module copes (docs/aerodynamics.md,
 //! `data/polars/naca4412/make_polars.sh`):
 //!
 //! - It is built with floating-point traps: with plotting switched off it dies
@@ -732,7 +732,7 @@ fn sweep_script(plan: &Plan, job: &Job, sweep: Sweep) -> Option<String> {
 /// Script of a retry: converge `from` (not recorded: accumulation starts
 /// after it), then `alpha`.
 ///
-/// DESIGN.md asks for `INIT` first; in a fresh process the boundary layer is
+/// The usual XFOIL advice is `INIT` before a retry; in a fresh process the boundary layer is
 /// initialised anew anyway, and Debian's 6.99 dies with SIGFPE on `INIT`
 /// before the first solution (checked: `INIT` then `ALFA` in a fresh process
 /// crashes, `ALFA` alone does not), so the script leaves it out.

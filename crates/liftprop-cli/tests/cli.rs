@@ -1,4 +1,4 @@
-//! The command line contract of INTERFACE.md, run against the real binary.
+//! The command line contract of the README and docs/json.md, run against the real binary.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -472,7 +472,7 @@ fn compare_with_the_linear_aerodynamics_agrees() {
         d[k].as_f64()
             .unwrap_or_else(|| panic!("deviation.{k} is a number: {d}"))
     };
-    // DESIGN.md §3.6: with the linear polar the two methods agree to well
+    // docs/transient.md: with the linear polar the two methods agree to well
     // under 1 % at the example's small μ.
     let p = dev("tip_u_z_1p_percent");
     assert!(p.abs() < 1.0, "tip u_z 1P deviation {p} %");

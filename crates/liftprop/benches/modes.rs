@@ -1,5 +1,5 @@
 //! Natural modes of the example blade (static centrifugal state, assembly,
-//! eigensolution) and a Campbell sweep. Target (DESIGN.md §5): the lowest 10
+//! eigensolution) and a Campbell sweep. Target (docs/performance.md): the lowest 10
 //! modes of a 20-element blade in ≤ 1 ms.
 
 use std::hint::black_box;

@@ -1,7 +1,7 @@
 //! Blade element aerodynamics: the section loads and their integration over
 //! the blade (the strip theory of the paper's section 4.1).
 //!
-//! Conventions (DESIGN.md §2): U_T towards the trailing edge, U_P down through
+//! Conventions (docs/conventions.md): U_T towards the trailing edge, U_P down through
 //! the disk; Φ = atan2(U_P, U_T); α = θ − Φ is the geometric angle the polar
 //! is read at (the zero-lift angle is the polar's own); lift normal to the
 //! relative wind, so the thrust and in-plane drag-direction loads per length
@@ -223,7 +223,7 @@ impl SectionReference {
     }
 }
 
-/// The structural state of a section (DESIGN.md §3.5a): blade-frame
+/// The structural state of a section (docs/harmonic.md, the section model): blade-frame
 /// velocities of the shear centre, elastic twist and its rate, flap slope.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SectionMotion {
@@ -317,7 +317,7 @@ impl SectionLoads {
 }
 
 /// The nonlinear quasi-steady section model, the single source of truth of
-/// the dynamic aerodynamics (DESIGN.md §3.5a):
+/// the dynamic aerodynamics (docs/harmonic.md, the section model):
 ///
 /// ```text
 /// U_T = u_t + u̇_y,   U_P = u_p + u̇_z + β u_r,   w = √(U_T² + U_P²),   Φ = atan2(U_P, U_T)
@@ -392,7 +392,7 @@ pub fn quasi_steady(
 }
 
 /// The paper's linearisation of one section (13)–(42), with the torsional
-/// moment of the lift about the shear centre added (DESIGN.md §3.4): the
+/// moment of the lift about the shear centre added (docs/harmonic.md, the section model): the
 /// loads per length (p_x, p_y, p_z, m_x) change with the elastic twist and
 /// the structural velocities as
 /// Δp = `twist` Δθ_x + `rates`[0] u̇_y + `rates`[1] u̇_z + `rates`[2] θ̇_x,
@@ -456,7 +456,7 @@ pub fn paper_derivatives(x: &SectionReference, rho: f64) -> SectionDerivatives {
 /// ΔL̂_i = F ρ w₀ c c_l0 Δŵ_i + q₀ c_lα Δα̂_i,      Δm̂_x = e ΔL̂_i + (π/16) ρ w₀ c³ j i Ω Φ̂_i
 /// ```
 ///
-/// (the printed (36) and (41) have +Φ where (17) gives −ΔΦ: DESIGN.md §3.5).
+/// (the printed (36) and (41) have +Φ where (17) gives −ΔΦ: docs/harmonic.md).
 pub fn paper_excitation(
     x: &SectionReference,
     rho: f64,

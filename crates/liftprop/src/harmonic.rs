@@ -20,7 +20,7 @@
 //!   model at the structural nodes ([`aero::paper_derivatives`]), assembled
 //!   with consistent load vectors of loads varying linearly between the nodes
 //!   (43): K_AE = −∂F/∂u, C_AE = −∂F/∂u̇ — appendix 7.2 with its typos
-//!   corrected (DESIGN.md §3.5) and with the moment of the lift about the
+//!   corrected (docs/harmonic.md) and with the moment of the lift about the
 //!   shear centre.
 //! - **F̂_i**: the external loads (41) of the non-uniform inflow: the wind
 //!   angle Φ(r, Ψ) (29) of the linear inflow model (Drees (25)–(27) by
@@ -905,7 +905,7 @@ pub fn evaluate(
     })
 }
 
-/// Where the harmonic result should not be trusted (DESIGN.md §3.5).
+/// Where the harmonic result should not be trusted (docs/harmonic.md).
 #[allow(clippy::too_many_arguments)]
 fn applicability(
     case: &Case,

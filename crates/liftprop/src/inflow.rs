@@ -155,7 +155,7 @@ impl LinearInflow {
 }
 
 /// The air speeds a rigid blade section meets at radius r and azimuth Ψ
-/// (DESIGN.md §3.5a without the structural motion), m/s, and the rate of its
+/// (docs/harmonic.md, the section model without the structural motion), m/s, and the rate of its
 /// wind angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SectionInflow {
@@ -317,7 +317,7 @@ impl Excitation {
 
 /// The harmonics of a periodic signal sampled at N equally spaced azimuths
 /// Ψ_n = 2πn/N: x(Ψ) = mean + Σ_i Re(x̂_i e^{j i Ψ}), i = 1..n (the complex-
-/// amplitude convention of DESIGN.md §2), by a real FFT (realfft).
+/// amplitude convention of docs/conventions.md), by a real FFT (realfft).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Harmonics {
     /// Mean value x̄.

@@ -10,7 +10,7 @@
 //! its 1P bending to the hub (as 0P and 2P), a three-bladed one filters it
 //! (the paper's section 5.2; Johnson, *Helicopter Theory*, §12).
 //!
-//! Hub frame (DESIGN.md §2): x_H downstream (the blade at Ψ = 0 points
+//! Hub frame (docs/conventions.md): x_H downstream (the blade at Ψ = 0 points
 //! there), y_H towards the advancing side (Ψ = 90°), z_H along the rotor axis
 //! in the thrust direction. The blade frame of a blade at azimuth Ψ has
 //! x_P = (cos Ψ, sin Ψ, 0), y_P = (−sin Ψ, cos Ψ, 0), z_P = z_H.

@@ -708,7 +708,7 @@ pub enum ElasticError {
 
 /// The local flap slope β = precone − θ_y (θ_y = −∂u_z/∂x) at spanwise
 /// coordinate s, rad: the coning that tilts the thrust-direction load and,
-/// in forward flight, adds β v∞ cos α_H cos Ψ to U_P (DESIGN.md §3.5a).
+/// in forward flight, adds β v∞ cos α_H cos Ψ to U_P (docs/harmonic.md, the section model).
 pub fn flap_slope(case: &Case, model: &crate::beam::BeamModel, u: &[f64], s: f64) -> f64 {
     case.rotor.precone - nodal_at(model, u, 4, s)
 }

@@ -1,4 +1,4 @@
-//! The case file contract of INTERFACE.md: formats, units, broadcasting,
+//! The case file contract of docs/case-file.md: formats, units, broadcasting,
 //! overrides, and a clear error (key, line, what was expected) for every class
 //! of bad input.
 

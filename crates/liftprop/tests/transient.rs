@@ -210,7 +210,7 @@ fn a_nearly_axisymmetric_inflow_is_marched_to_a_linear_response() {
 
 /// With the harmonic method's own approximations (`--aero linear`) and a small
 /// advance ratio the transient and the harmonic result agree in the 1P
-/// amplitude within 1 % and the phase within 2° (DESIGN.md §3.6): the tip and
+/// amplitude within 1 % and the phase within 2° (docs/transient.md): the tip and
 /// 75 % radius flap, lag and twist, and the root flap bending.
 #[test]
 fn linear_transient_agrees_with_the_harmonic_method() {
