@@ -279,6 +279,25 @@ impl PyCase {
     fn __repr__(&self) -> String {
         format!("Case({:?} from {})", self.case.name, self.origin)
     }
+
+    /// Pickling (e.g. to send the case to the workers of a cluster): the
+    /// document as JSON text, the polar directory and the origin.
+    fn __reduce__(&self, py: Python<'_>) -> PyResult<(Py<PyAny>, (String, PathBuf, String))> {
+        let text = serde_json::to_string(self.doc.table())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let restore = py.get_type::<PyCase>().getattr("_restore")?;
+        Ok((
+            restore.unbind(),
+            (text, self.base_dir.clone(), self.origin.clone()),
+        ))
+    }
+
+    /// The case of [`PyCase::__reduce__`]'s state.
+    #[staticmethod]
+    fn _restore(py: Python<'_>, text: &str, base_dir: PathBuf, origin: &str) -> PyResult<PyCase> {
+        let doc = Document::parse(text, Format::Json, origin).map_err(|e| case_error(py, &e))?;
+        PyCase::from_doc(py, doc, &base_dir, origin)
+    }
 }
 
 /// The steady state (elastic, or the rigid blade's aerodynamics).
@@ -412,9 +431,13 @@ fn report(py: Python<'_>, case: &PyCase, out_dir: PathBuf, png: bool) -> PyResul
 /// seconds spent evaluating in Rust): a dict of column name to numpy array
 /// (index, the design keys, status, warnings, error_kind, error_message,
 /// error_iterations, error_residual, then the metrics), one row per point
-/// in the order given. A failing point is a row with its error.
+/// in the order given. A failing point is a row with its error. The points
+/// get the indices `first_index`, `first_index + 1`, ...: a batch that is a
+/// part of a larger study (split at multiples of `chain`) then forms the same
+/// warm-start chains, and gives the same numbers, as the whole study.
 #[pyfunction]
-#[pyo3(signature = (case, overrides, analysis="harmonic", threads=None, chain=16, modes=6))]
+#[pyo3(signature = (case, overrides, analysis="harmonic", threads=None, chain=16, modes=6, first_index=0))]
+#[allow(clippy::too_many_arguments)]
 fn evaluate_batch_raw(
     py: Python<'_>,
     case: &PyCase,
@@ -423,6 +446,7 @@ fn evaluate_batch_raw(
     threads: Option<usize>,
     chain: usize,
     modes: usize,
+    first_index: u64,
 ) -> PyResult<(Py<PyDict>, f64)> {
     let analysis = Analysis::from_name(analysis).ok_or_else(|| {
         PyValueError::new_err(format!(
@@ -438,7 +462,7 @@ fn evaluate_batch_raw(
             PyTypeError::new_err(format!("overrides[{i}]: expected a dict {{key: value}}"))
         })?;
         points.push(Point {
-            index: i as u64,
+            index: first_index + i as u64,
             overrides: overrides_of(py, d)?,
         });
     }

@@ -114,3 +114,24 @@ def test_the_interpreter_is_released_during_a_computation(example):
     # while Rust computes; released, it ticks about once a millisecond.
     assert end - start > 0.02
     assert len(during) >= 5, (len(during), end - start)
+
+
+def test_partitions_with_their_first_index_equal_the_whole(example):
+    # A cluster splits a study at multiples of the chain length; each part,
+    # given its global first index, forms the same warm-start chains.
+    ov = [{"operating.v_inf": v} for v in np.linspace(5.0, 30.0, 24)]
+    whole = liftprop.evaluate_batch(example, ov, chain=8)
+    parts = [liftprop.evaluate_batch(example, ov[k:k + 8], chain=8, first_index=k) for k in (0, 8, 16)]
+    for key in ("index", "thrust_n", "root_flap_bending_1p_nm", "mode_1_hz"):
+        joined = np.concatenate([p[key] for p in parts])
+        assert np.array_equal(joined, whole[key]), key
+
+
+def test_cases_pickle(example):
+    import pickle
+
+    c = example.with_overrides({"operating.v_inf": 12.0})
+    back = pickle.loads(pickle.dumps(c))
+    assert back.to_dict() == c.to_dict()
+    assert back.name == c.name and back.source == c.source
+    assert liftprop.steady(back).thrust == liftprop.steady(c).thrust

@@ -263,6 +263,7 @@ def evaluate_batch(
     threads: int | None = None,
     chain: int = 16,
     modes: int = 6,
+    first_index: int = 0,
 ) -> dict[str, np.ndarray]:
     """Many design points of ``case`` in one call, in parallel in Rust.
 
@@ -272,6 +273,10 @@ def evaluate_batch(
     ``threads``: worker threads (default: all cores). ``chain``: points per
     warm-start chain (1: every point starts cold, as a single call does);
     results never depend on ``threads``. ``modes``: natural modes reported.
+    ``first_index``: the index of the first point; a batch that is part of
+    a larger study, split at a multiple of ``chain`` and given its global
+    first index, gives the same numbers as the whole study (as a cluster's
+    partitions must).
 
     Returns a dict of numpy columns, one row per point in the given order:
     ``index``, one column per design key, ``status`` ("ok"/"failed"),
@@ -283,6 +288,6 @@ def evaluate_batch(
     """
     points = [dict(o) for o in overrides]
     columns, _ = _liftprop.evaluate_batch_raw(
-        case, points, analysis, threads, chain, modes
+        case, points, analysis, threads, chain, modes, first_index
     )
     return columns
