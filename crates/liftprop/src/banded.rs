@@ -218,6 +218,39 @@ impl<T: Scalar> BandMatrix<T> {
         self.ab[k] += v;
     }
 
+    /// Adds the dense block `block[skip.., skip..]` at rows and columns
+    /// `first..first + N − skip` (finite-element assembly of an element
+    /// whose DOFs are consecutive; `skip` leading DOFs are left out, e.g.
+    /// a clamped node's). The block must lie inside the band. One bounds
+    /// check per block and contiguous column slices instead of an
+    /// index check per entry: the assembly runs in every structural
+    /// iteration.
+    pub fn add_block<const N: usize>(&mut self, first: usize, block: &[[T; N]; N], skip: usize) {
+        let size = N.saturating_sub(skip);
+        if size == 0 {
+            return;
+        }
+        let last = first + size - 1;
+        assert!(
+            last < self.n && size - 1 <= self.kl.min(self.ku),
+            "block at {first}..={last} outside the band (n {}, kl {}, ku {})",
+            self.n,
+            self.kl,
+            self.ku
+        );
+        let ldab = self.ldab();
+        let kv = self.kl + self.ku;
+        for b in 0..size {
+            let j = first + b;
+            // Rows first..=last of column j are contiguous.
+            let start = kv + first - j + j * ldab;
+            let col = &mut self.ab[start..start + size];
+            for (a, c) in col.iter_mut().enumerate() {
+                *c += block[skip + a][skip + b];
+            }
+        }
+    }
+
     /// self += factor · other, for matrices of the same order and band.
     pub fn add_scaled(&mut self, other: &BandMatrix<T>, factor: T) {
         assert!(
@@ -235,13 +268,21 @@ impl<T: Scalar> BandMatrix<T> {
         let mut y = vec![T::ZERO; self.n];
         let ldab = self.ldab();
         let kv = self.kl + self.ku;
+        let width = self.kl + self.ku + 1;
         for (j, &xj) in x.iter().enumerate() {
             let lo = j.saturating_sub(self.ku);
             let hi = (j + self.kl).min(self.n - 1);
             // Column j's band entries, rows lo..=hi, are contiguous.
             let start = kv + lo - j + j * ldab;
-            let col = &self.ab[start..=start + (hi - lo)];
-            for (yi, &a) in y[lo..=hi].iter_mut().zip(col) {
+            let len = hi - lo + 1;
+            let (col, ys) = if len == width {
+                // The full band (all but the first and last columns): one
+                // length for the compiler to unroll by.
+                (&self.ab[start..start + width], &mut y[lo..lo + width])
+            } else {
+                (&self.ab[start..start + len], &mut y[lo..lo + len])
+            };
+            for (yi, &a) in ys.iter_mut().zip(col) {
                 *yi += a * xj;
             }
         }
@@ -367,8 +408,10 @@ impl<T: Scalar> BandLu<T> {
                     b.swap(l, j);
                 }
                 let bj = b[j];
-                for t in 1..=km {
-                    b[j + t] -= ab[at(j + t, j)] * bj;
+                // Rows j+1..=j+km of column j are contiguous.
+                let col = &ab[at(j + 1, j)..=at(j + km, j)];
+                for (bi, &m) in b[j + 1..=j + km].iter_mut().zip(col) {
+                    *bi -= m * bj;
                 }
             }
         }
@@ -471,10 +514,28 @@ impl BandLdlt {
         for j in (0..n).rev() {
             let hi = (j + bw + 1).min(n);
             let col = &self.l[1 + j * ld..(hi - j) + j * ld];
-            let v: f64 = b[j + 1..hi].iter().zip(col).map(|(bi, lij)| lij * bi).sum();
-            b[j] -= v;
+            b[j] -= dot(&b[j + 1..hi], col);
         }
     }
+}
+
+/// Dot product with four independent accumulators (a single accumulator
+/// is bound by the latency of the additions; this one vectorises).
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; 4];
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 #[cfg(test)]
@@ -650,5 +711,40 @@ mod tests {
         assert!(!a.in_band(3, 0));
         assert!(a.in_band(0, 2));
         assert!(!a.in_band(0, 3));
+    }
+
+    /// A dense block added at once equals the entries added one by one
+    /// (with and without leading DOFs left out); mul_vec and the dot
+    /// product against plain loops.
+    #[test]
+    fn block_assembly_and_kernels_match_entrywise_ones() {
+        let mut rng = Rng(7);
+        let block: [[f64; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| rng.uniform()));
+        for (first, skip) in [(0, 2), (0, 0), (3, 0), (5, 1)] {
+            let mut a = random_band(&mut rng, 9, 3, 3, |r| r.uniform());
+            let mut b = a.clone();
+            a.add_block(first, &block, skip);
+            for (r, row) in block.iter().enumerate().skip(skip) {
+                for (c, &v) in row.iter().enumerate().skip(skip) {
+                    b.add(first + r - skip, first + c - skip, v);
+                }
+            }
+            assert_eq!(a, b);
+        }
+        for &(n, kl, ku) in SHAPES {
+            let a = random_band(&mut rng, n, kl, ku, |r| r.uniform());
+            let x: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let y = a.mul_vec(&x);
+            for (i, yi) in y.iter().enumerate() {
+                let expected: f64 = (0..n).map(|j| a.get(i, j) * x[j]).sum();
+                assert!((yi - expected).abs() <= 1e-14 * (1.0 + expected.abs()));
+            }
+        }
+        for n in [0, 1, 3, 4, 7, 13] {
+            let a: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let b: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let plain: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            assert!((dot(&a, &b) - plain).abs() <= 1e-14);
+        }
     }
 }

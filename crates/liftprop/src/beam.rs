@@ -47,7 +47,7 @@
 //! - Coriolis (gyroscopic) coupling is not included: the modes are those of the
 //!   centrifugally stiffened blade, as in the paper and in Campbell diagrams.
 
-use crate::banded::{BandMatrix, SingularMatrix};
+use crate::banded::{BandLu, BandMatrix, SingularMatrix};
 use crate::case::{Case, LineariseAbout};
 use crate::interp::linear_clamped;
 
@@ -242,6 +242,10 @@ struct ElementCache {
     /// [`ElementStress::coefficients`]: K_G of a state is their combination,
     /// so no integration is needed per state.
     k_geometric: [ElementMatrix; STRESS_BASIS],
+    /// The same in the principal frame, as lists of the nonzero entries
+    /// (row, column, value): there each unit field couples only a few DOFs,
+    /// so K_G(σ) u is far cheaper there (see [`BeamModel::geometric_force`]).
+    k_geometric_local: [Vec<(u8, u8, f64)>; STRESS_BASIS],
     /// The map from the element's DOFs (blade frame) to the resultants of
     /// the linear strains: mean axial force, torque, and the bending moments
     /// about c and n at both ends (rows of [`ElementStress`] in that order: N̄, M₁,
@@ -1049,11 +1053,21 @@ impl BeamModel {
                 let (ksp, kpm) = el.centrifugal_stiffness_local(x1, x2);
                 let f = el.centrifugal_load_local(x1, x2);
                 let local_map = el.stress_map_local();
+                let local_kg: [ElementMatrix; STRESS_BASIS] = std::array::from_fn(|k| {
+                    el.geometric_stiffness_local(|s| ElementStress::unit_field(k, s, el.length))
+                });
                 ElementCache {
-                    k_geometric: std::array::from_fn(|k| {
-                        el.to_global_matrix(&el.geometric_stiffness_local(|s| {
-                            ElementStress::unit_field(k, s, el.length)
-                        }))
+                    k_geometric: std::array::from_fn(|k| el.to_global_matrix(&local_kg[k])),
+                    k_geometric_local: local_kg.map(|g| {
+                        let mut entries = Vec::new();
+                        for (a, row) in g.iter().enumerate() {
+                            for (b, &v) in row.iter().enumerate() {
+                                if v != 0.0 {
+                                    entries.push((a as u8, b as u8, v));
+                                }
+                            }
+                        }
+                        entries
                     }),
                     // Columns in the blade frame: B_local T.
                     stress_map: local_map.map(|row| {
@@ -1150,20 +1164,32 @@ impl BeamModel {
     fn assemble(&self, global: impl Fn(usize, &Element) -> ElementMatrix) -> BandMatrix<f64> {
         let mut k = self.empty();
         for (e, el) in self.elements.iter().enumerate() {
-            let kg = global(e, el);
-            let map = Self::element_dofs(el);
-            for (a, ia) in map.iter().enumerate() {
-                let Some(i) = *ia else { continue };
-                for (b, ib) in map.iter().enumerate() {
-                    if let Some(j) = *ib {
-                        if kg[a][b] != 0.0 {
-                            k.add(i, j, kg[a][b]);
-                        }
-                    }
+            Self::add_element(&mut k, el, &global(e, el));
+        }
+        k
+    }
+
+    /// Adds a blade-frame element matrix into a free-DOF band matrix. An
+    /// element joins consecutive nodes, so its free DOFs are consecutive
+    /// (the clamped root's six left out): one dense block.
+    fn add_element(k: &mut BandMatrix<f64>, el: &Element, ke: &ElementMatrix) {
+        let [a, b] = el.nodes;
+        if b == a + 1 {
+            match dof_index(a, 0) {
+                Some(first) => k.add_block(first, ke, 0),
+                None => k.add_block(0, ke, NODE_DOFS),
+            }
+            return;
+        }
+        let map = Self::element_dofs(el);
+        for (r, ir) in map.iter().enumerate() {
+            let Some(i) = *ir else { continue };
+            for (c, ic) in map.iter().enumerate() {
+                if let Some(j) = *ic {
+                    k.add(i, j, ke[r][c]);
                 }
             }
         }
-        k
     }
 
     /// Linear stiffness K_L (blade frame, free DOFs).
@@ -1182,18 +1208,7 @@ impl BeamModel {
         // (this runs in every structural iteration).
         let mut k = self.empty();
         for (e, el) in self.elements.iter().enumerate() {
-            let kg = self.element_geometric_stiffness(e, stress);
-            let map = Self::element_dofs(el);
-            for (a, ia) in map.iter().enumerate() {
-                let Some(i) = *ia else { continue };
-                for (b, ib) in map.iter().enumerate() {
-                    if let Some(j) = *ib {
-                        if kg[a][b] != 0.0 {
-                            k.add(i, j, kg[a][b]);
-                        }
-                    }
-                }
-            }
+            Self::add_element(&mut k, el, &self.element_geometric_stiffness(e, stress));
         }
         k
     }
@@ -1203,11 +1218,21 @@ impl BeamModel {
     pub fn geometric_force(&self, stress: &Stress, u: &[f64]) -> Vec<f64> {
         let mut f = vec![0.0; self.dofs()];
         for (e, el) in self.elements.iter().enumerate() {
-            let kg = self.element_geometric_stiffness(e, stress);
-            let ue = self.element_vector(e, u);
+            // In the principal frame, T K_G Tᵀ being sparse there: the
+            // element's DOFs turned in, the force turned back out.
+            let c = stress.elements[e].coefficients();
+            let ql = el.to_local(&self.element_vector(e, u));
+            let mut fl = [0.0; 12];
+            for (ck, entries) in c.iter().zip(&self.cache[e].k_geometric_local) {
+                for &(a, b, v) in entries {
+                    fl[a as usize] += ck * v * ql[b as usize];
+                }
+            }
+            let fe = el.to_global_vector(&fl);
             for (a, ia) in Self::element_dofs(el).iter().enumerate() {
-                let Some(i) = *ia else { continue };
-                f[i] += (0..12).map(|b| kg[a][b] * ue[b]).sum::<f64>();
+                if let Some(i) = *ia {
+                    f[i] += fe[a];
+                }
             }
         }
         f
@@ -1222,10 +1247,9 @@ impl BeamModel {
             if *ck == 0.0 {
                 continue;
             }
-            for (row, grow) in out.iter_mut().zip(gk) {
-                for (o, v) in row.iter_mut().zip(grow) {
-                    *o += ck * v;
-                }
+            // As one run of 144 (vectorises).
+            for (o, v) in out.as_flattened_mut().iter_mut().zip(gk.as_flattened()) {
+                *o += ck * v;
             }
         }
         out
@@ -1521,8 +1545,11 @@ impl BeamModel {
         options: StaticOptions,
         start: Option<&Stress>,
     ) -> Result<StaticSolution, BeamError> {
-        let prepared = self.prepare_static(omega);
-        self.static_equilibrium_prepared(&prepared, external, options, start)
+        let mut prepared = self.prepare_static(omega);
+        if let Some(stress) = start {
+            prepared.factor = Some(self.tangent_factor(&prepared, stress)?);
+        }
+        self.static_equilibrium_prepared(&mut prepared, external, options, None)
     }
 
     /// The state-independent parts of a static solve at `omega`, for repeated
@@ -1532,19 +1559,49 @@ impl BeamModel {
             omega,
             k0: self.rotating_stiffness(omega),
             f_cf: self.centrifugal_load(omega),
+            factor: None,
         }
     }
 
-    /// As [`Self::static_equilibrium_from`] with the prepared parts. With a
-    /// starting stress whose state it reproduces (its resultants change by
-    /// less than the tolerance), one solve suffices.
-    pub fn static_equilibrium_prepared(
+    /// The LU factors of the tangent K_L + K_SP + K_PM + K_G(σ) at the
+    /// prepared speed.
+    fn tangent_factor(
         &self,
         prepared: &PreparedStatic,
+        stress: &Stress,
+    ) -> Result<BandLu<f64>, BeamError> {
+        let mut k = prepared.k0.clone();
+        add_into(&mut k, &self.geometric_stiffness(stress));
+        Ok(k.lu()?)
+    }
+
+    /// The static equilibrium (K_L + K_SP + K_PM + K_G(σ(u))) u = F_CF + F
+    /// (see [`Self::static_equilibrium`]) with the prepared parts, from the
+    /// state `start` = (u, σ(u)) if given (the previous aeroelastic iterate),
+    /// else from the solution without initial stresses.
+    ///
+    /// Solved by chord iterations u ← u + K_T⁻¹ (F − K(σ(u)) u) with a frozen
+    /// tangent K_T = K_L + K_SP + K_PM + K_G(σ_T): the factorisation is kept in
+    /// `prepared` and reused by the next solve, and renewed (at the current
+    /// stresses) only when the iteration stalls: two steps in a row that
+    /// shrink by less than a factor 2, or a step that grows. A step right after a renewal is exactly the classical
+    /// iteration on the stresses, K(σ(u_k)) u_{k+1} = F, so the chord
+    /// iteration converges wherever that one does, to the same solution; a
+    /// fresh tangent each step would reproduce it. Most aeroelastic
+    /// iterations then need no factorisation at all (the stresses of
+    /// neighbouring iterates differ little), where the classical iteration
+    /// needed three to four. Converged when ‖Δu‖ ≤ tolerance ‖u‖.
+    pub fn static_equilibrium_prepared(
+        &self,
+        prepared: &mut PreparedStatic,
         external: Option<&[f64]>,
         options: StaticOptions,
-        start: Option<&Stress>,
+        start: Option<(&[f64], &Stress)>,
     ) -> Result<StaticSolution, BeamError> {
+        /// A step that shrinks by less than this factor is slow.
+        const SLOW: f64 = 0.5;
+        /// A step larger than the last by this factor renews the tangent.
+        const GROWING: f64 = 2.0;
         let omega = prepared.omega;
         let mut f = prepared.f_cf.clone();
         if let Some(ext) = external {
@@ -1552,39 +1609,49 @@ impl BeamModel {
                 *fi += ei;
             }
         }
-        let k0 = &prepared.k0;
-        let mut u = match start {
-            Some(stress) => {
-                let mut k = k0.clone();
-                add_into(&mut k, &self.geometric_stiffness(stress));
-                let u = k.lu()?.solve(&f);
-                let new = self.stress(&u, omega);
-                if self.stress_change(stress, &new) <= options.tolerance {
-                    return Ok(StaticSolution {
-                        omega,
-                        u,
-                        stress: new,
-                        iterations: 1,
-                        residual: 0.0,
-                    });
-                }
-                u
-            }
-            None => k0.clone().lu()?.solve(&f),
-        };
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let mut residual = f64::INFINITY;
-        for it in 1..=options.max_iterations {
-            let stress = self.stress(&u, omega);
-            let mut k = k0.clone();
-            add_into(&mut k, &self.geometric_stiffness(&stress));
-            let u_new = k.lu()?.solve(&f);
-            let du: Vec<f64> = u_new.iter().zip(&u).map(|(a, b)| a - b).collect();
-            let scale = norm(&u_new).max(f64::MIN_POSITIVE);
-            residual = norm(&du) / scale;
-            u = u_new;
-            if residual <= options.tolerance || norm(&u) == 0.0 {
+        let (mut u, mut stress) = match start {
+            Some((u, stress)) if u.len() == self.dofs() => (u.to_vec(), stress.clone()),
+            _ => {
+                // The first solve from no initial stress (with a kept
+                // tangent, a chord step from u = 0), then the tangent of
+                // its stresses.
+                let u = match &prepared.factor {
+                    Some(factor) => factor.solve(&f),
+                    None => prepared.k0.clone().lu()?.solve(&f),
+                };
                 let stress = self.stress(&u, omega);
+                if prepared.factor.is_none() {
+                    prepared.factor = Some(self.tangent_factor(prepared, &stress)?);
+                }
+                (u, stress)
+            }
+        };
+        let mut residual = f64::INFINITY;
+        let mut last_step = f64::INFINITY;
+        let mut renew = false;
+        let mut slow = false;
+        for it in 1..=options.max_iterations {
+            if renew || prepared.factor.is_none() {
+                prepared.factor = Some(self.tangent_factor(prepared, &stress)?);
+            }
+            // The unbalanced force F − K(σ(u)) u, solved with the tangent.
+            let k0u = prepared.k0.mul_vec(&u);
+            let kgu = self.geometric_force(&stress, &u);
+            let mut du: Vec<f64> = f
+                .iter()
+                .zip(&k0u)
+                .zip(&kgu)
+                .map(|((fi, a), b)| fi - a - b)
+                .collect();
+            if let Some(factor) = &prepared.factor {
+                factor.solve_in_place(&mut du);
+            }
+            u.iter_mut().zip(&du).for_each(|(ui, di)| *ui += di);
+            let step = norm(&du);
+            residual = step / norm(&u).max(f64::MIN_POSITIVE);
+            stress = self.stress(&u, omega);
+            if residual <= options.tolerance || norm(&u) == 0.0 {
                 return Ok(StaticSolution {
                     omega,
                     u,
@@ -1593,6 +1660,18 @@ impl BeamModel {
                     residual,
                 });
             }
+            // (Not finite either: a fresh tangent, i.e. the classical step.)
+            // A fresh tangent after two slow steps in a row, or at once when
+            // the steps grow (or are not finite): the step right after an
+            // aeroelastic load change is often as large as the first one
+            // (the stresses of the new deflection, e.g. a bending moment
+            // twisting the blade), and the next one small again, so one
+            // slow step alone does not show a stale tangent.
+            let ratio = step / last_step;
+            let slow_now = ratio.is_nan() || ratio > SLOW;
+            renew = (slow_now && slow) || ratio.is_nan() || ratio > GROWING;
+            slow = slow_now && !renew;
+            last_step = step;
         }
         Err(BeamError::NotConverged {
             iterations: options.max_iterations,
@@ -1672,31 +1751,6 @@ impl BeamModel {
             false,
         )
     }
-
-    /// Relative change between two stress states: the largest change of a
-    /// force or of a moment over the blade length, over the largest such
-    /// value.
-    fn stress_change(&self, a: &Stress, b: &Stress) -> f64 {
-        let span = self.node_s.last().copied().unwrap_or(1.0) - self.node_s[0];
-        let span = if span > 0.0 { span } else { 1.0 };
-        let mut diff = 0.0f64;
-        let mut scale = 0.0f64;
-        for (x, y) in a.elements.iter().zip(&b.elements) {
-            let (cx, cy) = (x.coefficients(), y.coefficients());
-            for k in 0..STRESS_BASIS {
-                // Force coefficients (N, N/m, N/m²) scaled to forces over the span.
-                let w = match k {
-                    1 => span,
-                    2 => span * span,
-                    5..=9 => 1.0 / span,
-                    _ => 1.0,
-                };
-                diff = diff.max(w * (cx[k] - cy[k]).abs());
-                scale = scale.max(w * cx[k].abs().max(cy[k].abs()));
-            }
-        }
-        if scale == 0.0 { 0.0 } else { diff / scale }
-    }
 }
 
 /// The state-independent parts of static solves at one rotor speed.
@@ -1705,6 +1759,8 @@ pub struct PreparedStatic {
     omega: f64,
     k0: BandMatrix<f64>,
     f_cf: Vec<f64>,
+    /// The LU factors of the tangent the last solve used (kept for the next).
+    factor: Option<BandLu<f64>>,
 }
 
 /// a += b for matrices of the same band structure.
@@ -2055,5 +2111,86 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The example blade under its centrifugal load and a distributed load
+    /// of the size of its thrust, flap and lag bending and torque.
+    fn loaded_example() -> (BeamModel, f64, Vec<f64>) {
+        let case = Case::example(&[]).unwrap();
+        let model = BeamModel::from_case(&case);
+        let load = model.distributed_load_vector_fn(&|s| [0.0, -40.0 * s, 900.0 * s, 2.0]);
+        (model, case.operating.omega, load)
+    }
+
+    /// K_G(σ) u element by element in the principal frame (the sparse
+    /// path) equals the assembled blade-frame K_G(σ) times u.
+    #[test]
+    fn geometric_force_is_the_assembled_geometric_stiffness_times_u() {
+        let (model, omega, load) = loaded_example();
+        let state = model
+            .static_equilibrium(omega, Some(&load), StaticOptions::default())
+            .unwrap();
+        let f = model.geometric_force(&state.stress, &state.u);
+        let reference = model.geometric_stiffness(&state.stress).mul_vec(&state.u);
+        let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (a, b) in f.iter().zip(&reference) {
+            assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
+    }
+
+    /// The chord iteration with a kept (stale) tangent converges to the
+    /// solution of the classical iteration on the stresses,
+    /// K(σ(u_k)) u_{k+1} = F, written out here with a fresh factorisation
+    /// per step (the iteration liftprop used before): to 1e-9 of ‖u‖.
+    #[test]
+    fn chord_iteration_reaches_the_classical_solution() {
+        let (model, omega, load) = loaded_example();
+        let prepared = model.prepare_static(omega);
+        let mut f = prepared.f_cf.clone();
+        f.iter_mut().zip(&load).for_each(|(a, b)| *a += b);
+        let mut u = prepared.k0.clone().lu().unwrap().solve(&f);
+        for _ in 0..100 {
+            let mut k = prepared.k0.clone();
+            add_into(&mut k, &model.geometric_stiffness(&model.stress(&u, omega)));
+            let next = k.lu().unwrap().solve(&f);
+            let change = next
+                .iter()
+                .zip(&u)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>();
+            u = next;
+            if change.sqrt() <= 1e-13 * u.iter().map(|x| x * x).sum::<f64>().sqrt() {
+                break;
+            }
+        }
+        let norm = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let close = |v: &[f64]| {
+            let d = v.iter().zip(&u).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+            d.sqrt() <= 1e-9 * norm
+        };
+        // Cold, then warm from the centrifugal state with its tangent kept,
+        // then once more with the tangent of that solve kept.
+        let cold = model
+            .static_equilibrium(omega, Some(&load), StaticOptions::default())
+            .unwrap();
+        assert!(close(&cold.u));
+        let mut kept = model.prepare_static(omega);
+        let centrifugal = model
+            .static_equilibrium_prepared(&mut kept, None, StaticOptions::default(), None)
+            .unwrap();
+        assert!(kept.factor.is_some());
+        let warm = model
+            .static_equilibrium_prepared(
+                &mut kept,
+                Some(&load),
+                StaticOptions::default(),
+                Some((&centrifugal.u, &centrifugal.stress)),
+            )
+            .unwrap();
+        assert!(close(&warm.u));
+        let again = model
+            .static_equilibrium_prepared(&mut kept, Some(&load), StaticOptions::default(), None)
+            .unwrap();
+        assert!(close(&again.u));
     }
 }

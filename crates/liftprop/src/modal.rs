@@ -10,7 +10,7 @@ use faer::{Mat, Side};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::banded::BandMatrix;
+use crate::banded::{BandMatrix, dot};
 use crate::beam::{BeamError, BeamModel, NODE_DOFS, StaticOptions, StaticSolution};
 
 /// What kind of motion dominates a mode.
@@ -263,25 +263,6 @@ impl StartVectors {
             })
             .collect()
     }
-}
-
-/// Dot product with four independent accumulators (the single-accumulator
-/// loop is bound by the latency of the additions; this one vectorises).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    let mut acc = [0.0; 4];
-    for (x, y) in ca.zip(cb) {
-        for l in 0..4 {
-            acc[l] += x[l] * y[l];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// The lowest `count` eigenpairs by shift-invert block Krylov iteration:

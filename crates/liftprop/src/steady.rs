@@ -880,7 +880,8 @@ pub fn elastic_from(
     }
     let base = sections_of(case);
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let prepared = model.prepare_static(omega);
+    // Keeps the factorised structural tangent from one iteration to the next.
+    let mut prepared = model.prepare_static(omega);
     let start = start.filter(|s| {
         s.u.len() == model.dofs() && s.u.iter().all(|x| x.is_finite()) && s.lambda0.is_finite()
     });
@@ -892,9 +893,12 @@ pub fn elastic_from(
             iterations: 0,
             residual: f64::NAN,
         },
-        None => {
-            model.static_equilibrium_prepared(&prepared, None, StaticOptions::default(), None)?
-        }
+        None => model.static_equilibrium_prepared(
+            &mut prepared,
+            None,
+            StaticOptions::default(),
+            None,
+        )?,
     };
     let mut last_thrust = f64::NAN;
     let mut last_lambda = start.map(|s| s.lambda0);
@@ -940,16 +944,18 @@ pub fn elastic_from(
         // converged inside, starting from the last state's stresses: that
         // takes fewer outer iterations than updating it only here.
         // Inexact inner solves while the outer change is large (as the λ₀
-        // tolerance above); the default tolerance once it is small.
+        // tolerance above); the default tolerance once it is small. (At
+        // most 1e-4: tighter early inner solves only cost chord steps, the
+        // outer iterations and the result stay the same.)
         let inner = StaticOptions {
-            tolerance: (1e-3 * residual).clamp(StaticOptions::default().tolerance, 1e-6),
+            tolerance: (1e-3 * residual).clamp(StaticOptions::default().tolerance, 1e-4),
             ..StaticOptions::default()
         };
         let next = model.static_equilibrium_prepared(
-            &prepared,
+            &mut prepared,
             Some(&f_ae),
             inner,
-            Some(&state.stress),
+            Some((&state.u, &state.stress)),
         )?;
         let du: Vec<f64> = next.u.iter().zip(&state.u).map(|(a, b)| a - b).collect();
         residual = norm(&du) / norm(&next.u).max(f64::MIN_POSITIVE);
