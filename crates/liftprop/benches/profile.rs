@@ -9,8 +9,10 @@
 //! ```
 //!
 //! Arguments: the work (`pipeline`: one cold design point of the example,
-//! steady + 10 modes + complete harmonic + damped modes; `sweep`: the
-//! 1,000-point envelope of the `sweep` bench on the current rayon pool) and
+//! steady + 10 modes + complete harmonic + damped modes; `chain`: the 16
+//! points along the rpm of the `sweep` bench, warm-started from each other;
+//! `sweep`: the 1,000-point envelope of the `sweep` bench on the current
+//! rayon pool) and
 //! how often to repeat it. Prints the wall time per repetition (meaningful
 //! only on a quiet machine). Under `cargo bench` (argument `--bench`) it
 //! runs the pipeline a few times as a smoke test. `numbers` prints the key
@@ -67,9 +69,21 @@ fn main() {
                 rayon::current_num_threads()
             );
         }
+        "chain" => {
+            // The 16-point rpm chain of the sweep bench, warm-started.
+            let chain =
+                sweep::grid(&[Axis::range("operating.rpm", 1850.0, 2300.0, 16, false)]).unwrap();
+            let study = Study::example(&[], StudyOptions::default()).unwrap();
+            let start = Instant::now();
+            for _ in 0..repeat {
+                black_box(study.evaluate(black_box(&chain)));
+            }
+            let per = start.elapsed().as_secs_f64() / (repeat * chain.len()) as f64;
+            println!("chain: {:.3} ms per point", 1e3 * per);
+        }
         "numbers" => numbers(),
         other => {
-            eprintln!("unknown work `{other}`: pipeline, sweep or numbers");
+            eprintln!("unknown work `{other}`: pipeline, chain, sweep or numbers");
             std::process::exit(2);
         }
     }
