@@ -255,6 +255,10 @@ struct ElementCache {
     /// element's nodes: columns (p_x, p_y, p_z, m_x) at the first node, then
     /// at the second; rows the 12 element DOFs (blade frame).
     load_matrix: LoadMatrix,
+    /// The shape functions N (principal frame) at the points of [`GAUSS`],
+    /// for the consistent loads of distributed loads (every aeroelastic
+    /// iteration integrates them).
+    gauss_shapes: [Shape; 5],
 }
 
 /// 12 × 8 map from the loads per length at an element's two nodes,
@@ -1086,6 +1090,7 @@ impl BeamModel {
                     k_propeller: el.to_global_matrix(&kpm),
                     f_centrifugal: el.to_global_vector(&f),
                     load_matrix: [[0.0; 8]; 12],
+                    gauss_shapes: GAUSS.map(|(xi, _)| el.shape_at(xi).0),
                 }
             })
             .collect();
@@ -1401,7 +1406,7 @@ impl BeamModel {
         let fr = &el.frame;
         let (sa, sb) = (self.node_s[e], self.node_s[e + 1]);
         let mut fe = [0.0; 12];
-        for &(xi, w) in GAUSS.iter() {
+        for (&(xi, w), n) in GAUSS.iter().zip(&self.cache[e].gauss_shapes) {
             let q = p(sa + 0.5 * (1.0 + xi) * (sb - sa));
             let force = [q[0], q[1], q[2]];
             // In the principal frame: forces and the moment vector (m_x, 0, 0).
@@ -1413,7 +1418,6 @@ impl BeamModel {
                 fr[1][0] * q[3],
                 fr[2][0] * q[3],
             ];
-            let (n, _) = el.shape_at(xi);
             let jw = w * 0.5 * el.length;
             for (j, fj) in fe.iter_mut().enumerate() {
                 *fj += jw * (0..6).map(|r| n[r][j] * pl[r]).sum::<f64>();

@@ -831,7 +831,9 @@ impl LoadDistribution {
     /// The loads per length at spanwise coordinate s.
     pub fn at(&self, s: f64) -> [f64; 4] {
         if self.splines.len() == 4 {
-            std::array::from_fn(|k| self.splines[k].eval(s))
+            // The four splines share their knots: one search for all.
+            let piece = self.splines[0].locate(s);
+            std::array::from_fn(|k| self.splines[k].eval_in(piece, s).0)
         } else {
             self.values[0]
         }
