@@ -26,6 +26,7 @@ import numpy as np
 
 from . import _liftprop
 from ._liftprop import AnalysisError, Case, CaseError, __version__
+from .distributed import sweep
 
 __all__ = [
     "AnalysisError",
@@ -46,6 +47,7 @@ __all__ = [
     "modes",
     "report",
     "steady",
+    "sweep",
     "transient",
 ]
 

@@ -2,6 +2,7 @@
 # (crates/liftprop-py/src/lib.rs). Units: SI and radians in fields; the
 # to_dict() documents are the command line's JSON (docs/json.md).
 from os import PathLike
+from pathlib import Path
 from typing import Any, final
 
 __version__: str
@@ -40,6 +41,11 @@ class Case:
     def name(self) -> str: ...
     @property
     def source(self) -> str: ...
+    @property
+    def base_dir(self) -> Path:
+        """The folder that relative polar paths are read from."""
+        ...
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any], Path]]: ...
 
 @final
 class Raw:
