@@ -282,14 +282,6 @@ impl PyCase {
         self.base_dir.clone()
     }
 
-    /// Pickling (multiprocessing, Dask workers): the case rebuilt by
-    /// `Case.from_dict(case.to_dict(), case.base_dir)`, validated again on
-    /// arrival.
-    fn __reduce__(&self, py: Python<'_>) -> PyResult<(Py<PyAny>, (Py<PyAny>, PathBuf))> {
-        let from_dict = py.get_type::<PyCase>().getattr("from_dict")?.unbind();
-        Ok((from_dict, (self.to_dict(py)?, self.base_dir.clone())))
-    }
-
     fn __repr__(&self) -> String {
         format!("Case({:?} from {})", self.case.name, self.origin)
     }

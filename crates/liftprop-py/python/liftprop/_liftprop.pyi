@@ -48,7 +48,6 @@ class Case:
     def base_dir(self) -> Path:
         """The folder that relative polar paths are read from."""
         ...
-    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any], Path]]: ...
 
 @final
 class Raw:

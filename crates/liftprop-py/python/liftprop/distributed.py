@@ -96,11 +96,11 @@ def batches(
     return [(s, min(s + size, n)) for s in range(0, n, size)]
 
 
-def _frame(columns: Mapping[str, np.ndarray], offset: int) -> pd.DataFrame:
+def _frame(columns: Mapping[str, np.ndarray]) -> pd.DataFrame:
     import pandas as pd
 
     df = pd.DataFrame(dict(columns))
-    df["index"] = df["index"].astype(np.int64) + offset
+    df["index"] = df["index"].astype(np.int64)
     return df
 
 
@@ -122,10 +122,18 @@ def _run_batch(
 
     doc, base_dir = spec
     case = Case.from_dict(doc, base_dir=base_dir)
+    # The points keep their indices in the whole study, so the batch forms
+    # the same warm-start chains as a local run of all points.
     cols = evaluate_batch(
-        case, points, analysis, threads=threads, chain=chain, modes=modes
+        case,
+        points,
+        analysis,
+        threads=threads,
+        chain=chain,
+        modes=modes,
+        first_index=start,
     )
-    df = _frame(cols, start)
+    df = _frame(cols)
     if output is None:
         return df
     path = os.path.join(output, f"part-{part:05d}.parquet")
@@ -229,7 +237,7 @@ def sweep(
     if client is None:
         pts = _points_list(points)
         cols = evaluate_batch(case, pts, analysis, chain=chain, modes=modes)
-        df = _frame(cols, 0)
+        df = _frame(cols)
         if output is not None:
             out = os.fspath(output)
             os.makedirs(out, exist_ok=True)
@@ -251,5 +259,5 @@ def sweep(
     if output is not None:
         return None
     if not results:
-        return _frame(evaluate_batch(case, [], analysis, chain=chain, modes=modes), 0)
+        return _frame(evaluate_batch(case, [], analysis, chain=chain, modes=modes))
     return pd.concat(results, ignore_index=True).sort_values("index", ignore_index=True)
