@@ -248,6 +248,7 @@ pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
         "name": case.name,
         "omega": c.h.omega,
         "aero": c.aero.name(),
+        "linearisation": case.analysis.linearisation.name(),
         "harmonics": hp.orders(),
         "excitation": c.h.excitation.name(),
         "harmonic": h,

@@ -2,7 +2,7 @@
 //! 4.2–4.4 of the paper) about the steady aeroelastic state.
 
 use liftprop::beam::{BeamModel, dof_index};
-use liftprop::case::Case;
+use liftprop::case::{Case, Linearisation};
 use liftprop::harmonic::{self, DampedMode, HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::{Excitation, Harmonics, InflowModel};
 use liftprop::steady::SteadyElastic;
@@ -46,6 +46,8 @@ pub struct Results {
     pub r: HarmonicResponse,
     pub mu: f64,
     pub inflow_model: InflowModel,
+    /// The linearisation of the section model used.
+    pub linearisation: Linearisation,
     pub elapsed: f64,
     pub damped: Vec<DampedMode>,
     /// Transfer function of the 1P load pattern: ω (rad/s) and |H(ω)| / |H(0)|.
@@ -121,6 +123,7 @@ pub fn compute_with(
     Ok(Results {
         mu: setup.state.aero.mu,
         inflow_model: options.inflow,
+        linearisation: options.linearisation,
         r,
         elapsed,
         damped,
@@ -298,6 +301,7 @@ pub fn to_json(case: &Case, res: &Results) -> Value {
         "rpm": r.omega * 30.0 / std::f64::consts::PI,
         "mu": res.mu,
         "inflow_model": res.inflow_model.name(),
+        "linearisation": res.linearisation.name(),
         "structure": crate::modes::structure_json(case),
         "kx": induced.kx,
         "ky": induced.ky,
@@ -342,11 +346,12 @@ fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
     let induced = &r.inflow.induced;
     outln!(
         "harmonic response (paper §4.2–4.4) about the steady aeroelastic state, 1P..{n}P: \
-         Ω = {} rad/s ({:.1} rpm), μ = {:.4}, inflow model {} (k_x = {:.3}, k_y = {:.3}, \
-         wake skew X = {:.1}°)",
+         Ω = {} rad/s ({:.1} rpm), μ = {:.4}, linearisation {}, inflow model {} (k_x = {:.3}, \
+         k_y = {:.3}, wake skew X = {:.1}°)",
         r.omega,
         r.omega * 30.0 / std::f64::consts::PI,
         res.mu,
+        res.linearisation.name(),
         res.inflow_model.name(),
         induced.kx,
         induced.ky,

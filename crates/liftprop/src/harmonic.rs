@@ -45,7 +45,7 @@ use crate::aero::{self, SectionDerivatives, SectionReference};
 use crate::airfoil::AirfoilModel;
 use crate::banded::{BandMatrix, SingularMatrix};
 use crate::beam::{BeamModel, HALF_BANDWIDTH, NODE_DOFS, dof_index};
-use crate::case::{Case, Damping};
+use crate::case::{Case, Damping, Linearisation};
 use crate::inflow::{Excitation, HarmonicAnalysis, Harmonics, InflowModel, RotorInflow};
 use crate::interp::linear_clamped;
 use crate::loads::{self, HubLoads};
@@ -61,6 +61,8 @@ pub struct HarmonicOptions {
     pub azimuth_points: usize,
     /// The linear inflow model of the wind angle (29).
     pub inflow: InflowModel,
+    /// The linearisation of the section model (`analysis.linearisation`).
+    pub linearisation: Linearisation,
 }
 
 impl HarmonicOptions {
@@ -70,6 +72,7 @@ impl HarmonicOptions {
             harmonics: case.analysis.harmonics,
             azimuth_points: case.analysis.azimuth_points,
             inflow: case.analysis.inflow_model,
+            linearisation: case.analysis.linearisation,
         }
     }
 }

@@ -238,6 +238,34 @@ pub struct Analysis {
     pub steady_inflow: SteadyInflow,
     /// Linear inflow model of the harmonic stage's wind angle (25)–(29).
     pub inflow_model: InflowModel,
+    /// The linearisation of the section model in the harmonic method
+    /// (`analysis.linearisation`).
+    pub linearisation: Linearisation,
+}
+
+/// How the harmonic method linearises the quasi-steady section model
+/// (`analysis.linearisation`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Linearisation {
+    /// The full nonlinear section model (polars at the instantaneous α, Re,
+    /// M; c_l, c_d, c_m; the exact air speed; the instantaneous load
+    /// direction; the dynamic flap slope): the excitation from its Fourier
+    /// analysis over a revolution, K_AE and C_AE the revolution mean of its
+    /// Jacobian (the default).
+    Exact,
+    /// The paper's approximations (13)–(42): linear lift only, w ≈ U_T,
+    /// steady flap slope and load direction.
+    Paper,
+}
+
+impl Linearisation {
+    /// The case-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Linearisation::Exact => "exact",
+            Linearisation::Paper => "paper",
+        }
+    }
 }
 
 /// Inflow model of the steady state (4.1).

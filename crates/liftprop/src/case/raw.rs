@@ -193,4 +193,5 @@ pub(crate) struct RawAnalysis {
     pub sections: Option<i64>,
     pub steady_inflow: Option<String>,
     pub inflow_model: Option<String>,
+    pub linearisation: Option<String>,
 }

@@ -9,8 +9,8 @@ use super::document::Document;
 use super::error::{CaseError, Problem};
 use super::raw::{Column, RawAirfoil, RawCase};
 use super::{
-    Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, LineariseAbout,
-    Operating, Rotor, SteadyInflow, Structure,
+    Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, Linearisation,
+    LineariseAbout, Operating, Rotor, SteadyInflow, Structure,
 };
 use crate::inflow::InflowModel;
 
@@ -631,12 +631,27 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
             InflowModel::Drees
         }
     };
+    let linearisation = match a.linearisation.as_deref() {
+        None | Some("exact") => Linearisation::Exact,
+        Some("paper") => Linearisation::Paper,
+        Some(other) => {
+            c.problem(
+                "analysis.linearisation",
+                format!(
+                    "unknown linearisation `{other}`; expected \"exact\" (the full section \
+                     model, the default) or \"paper\" (the paper's approximations (13)-(42))"
+                ),
+            );
+            Linearisation::Exact
+        }
+    };
     let analysis = Analysis {
         harmonics,
         azimuth_points,
         sections,
         steady_inflow,
         inflow_model,
+        linearisation,
     };
 
     Case {

@@ -372,6 +372,7 @@ fn structural(case: &Case) -> Case {
         sections: 0,
         steady_inflow: case::SteadyInflow::Uniform,
         inflow_model: crate::inflow::InflowModel::Drees,
+        linearisation: case::Linearisation::Exact,
     };
     c
 }
