@@ -181,6 +181,8 @@ pub fn rows(h: Periodic, t: Periodic) -> Vec<Row> {
 
 pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> anyhow::Result<()> {
     transient::need_rotation(case, "compare")?;
+    // The transient carries its loads to the beam as the harmonic variant
+    // does (transient::projection_of).
     let t_options = transient::options(case, aero, steps)?;
     let setup = Setup::new(case)?;
     let mut warnings = setup.warnings();
@@ -249,6 +251,7 @@ pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
         "omega": c.h.omega,
         "aero": c.aero.name(),
         "linearisation": case.analysis.linearisation.name(),
+        "periodic_coupling": case.analysis.periodic_coupling,
         "harmonics": hp.orders(),
         "excitation": c.h.excitation.name(),
         "harmonic": h,

@@ -200,7 +200,11 @@ fn flap_shear_probe<'a>(
             ku += ue[b] * k[row][b];
             mu += ue[b] * m[row][b];
         }
-        let fe: Complex64 = (0..8).map(|c| p[c / 4][c % 4] * w[row][c]).sum();
+        // The exact linearisation's loads come projected from the sections.
+        let fe: Complex64 = match &r.projected {
+            Some(projected) => projected.pattern_loads(model, e, u, om)[row],
+            None => (0..8).map(|c| p[c / 4][c % 4] * w[row][c]).sum(),
+        };
         ck * ku + cm * mu - fe
     };
     (ns[e], shear)
@@ -302,6 +306,8 @@ pub fn to_json(case: &Case, res: &Results) -> Value {
         "mu": res.mu,
         "inflow_model": res.inflow_model.name(),
         "linearisation": res.linearisation.name(),
+        "periodic_coupling": case.analysis.periodic_coupling,
+        "coupling_sweeps": res.r.coupling_sweeps,
         "structure": crate::modes::structure_json(case),
         "kx": induced.kx,
         "ky": induced.ky,

@@ -3,8 +3,8 @@
 //! converged last revolution into the form of the harmonic result.
 
 use clap::ValueEnum;
-use liftprop::case::Case;
-use liftprop::transient::{self, Aero, TransientOptions, TransientResponse};
+use liftprop::case::{Case, Linearisation};
+use liftprop::transient::{self, Aero, LoadProjection, TransientOptions, TransientResponse};
 use serde_json::{Value, json};
 
 use crate::BadInput;
@@ -55,6 +55,7 @@ pub fn options(
 ) -> Result<TransientOptions, BadInput> {
     let mut options = TransientOptions::from_case(case);
     options.aero = aero.aero();
+    options.projection = projection_of(case);
     if let Some(n) = steps {
         let h = options.harmonics;
         if n < MIN_STEPS {
@@ -72,6 +73,15 @@ pub fn options(
         options.steps_per_revolution = n;
     }
     Ok(options)
+}
+
+/// The transient's load projection matching the case's harmonic variant:
+/// from the sections (exact) or linear between the nodes (paper).
+pub fn projection_of(case: &Case) -> LoadProjection {
+    match case.analysis.linearisation {
+        Linearisation::Exact => LoadProjection::Sections,
+        Linearisation::Paper => LoadProjection::Nodes,
+    }
 }
 
 /// The transient response about the steady state of `setup`, and the

@@ -59,7 +59,7 @@ pub const HALF_BANDWIDTH: usize = 2 * NODE_DOFS - 1;
 /// Gauss–Legendre points and weights on [−1, 1], 5 points: exact for
 /// polynomials up to degree 9 (the element integrands are at most degree 7
 /// for linearly varying properties).
-const GAUSS: [(f64, f64); 5] = [
+pub(crate) const GAUSS: [(f64, f64); 5] = [
     (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
     (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
     (0.0, 0.568_888_888_888_888_9),
@@ -589,6 +589,29 @@ impl Element {
 
     fn shape_at(&self, xi: f64) -> (Shape, Shape) {
         shape(xi, self.length, self.psi_edge, self.psi_flap)
+    }
+
+    /// The shape functions in the blade frame at ξ ∈ [−1, 1]: row r gives
+    /// the field value r (u_x, u_y, u_z, θ_x, θ_y, θ_z, blade frame) at ξ from
+    /// the element's 12 DOFs in the blade frame, Fᵀ N(ξ) T (appendix 7.1).
+    /// Its transpose carries a distributed load (p_x, p_y, p_z, m_x, 0, 0)
+    /// per length to consistent nodal loads (43).
+    pub fn shape_in_blade_frame(&self, xi: f64) -> [[f64; 12]; 6] {
+        let (n, _) = self.shape_at(xi);
+        let f = &self.frame;
+        // N T: the columns of block b rotated by F.
+        let mut nt = [[0.0; 12]; 6];
+        for (row, out) in nt.iter_mut().enumerate() {
+            for b in 0..4 {
+                for jj in 0..3 {
+                    out[3 * b + jj] = (0..3).map(|l| n[row][3 * b + l] * f[l][jj]).sum();
+                }
+            }
+        }
+        std::array::from_fn(|r| {
+            let (blk, i) = (r / 3, r % 3);
+            std::array::from_fn(|j| (0..3).map(|k| f[k][i] * nt[3 * blk + k][j]).sum())
+        })
     }
 
     /// Linear stiffness K_L in the principal frame.

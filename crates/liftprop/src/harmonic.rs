@@ -44,10 +44,12 @@ use serde::Serialize;
 use crate::aero::{self, SectionDerivatives, SectionReference};
 use crate::airfoil::AirfoilModel;
 use crate::banded::{BandMatrix, SingularMatrix};
+use crate::beam::GAUSS;
 use crate::beam::{BeamModel, HALF_BANDWIDTH, NODE_DOFS, dof_index};
 use crate::case::{Case, Damping, Linearisation};
 use crate::inflow::{Excitation, HarmonicAnalysis, Harmonics, InflowModel, RotorInflow};
-use crate::interp::linear_clamped;
+use crate::interp::{Akima, linear_clamped};
+use crate::linearisation::{self, MOTION_VARIABLES, RevolutionSample};
 use crate::loads::{self, HubLoads};
 use crate::modal::{Mode, ModeKind};
 use crate::steady::{self, SteadyElastic};
@@ -63,6 +65,9 @@ pub struct HarmonicOptions {
     pub inflow: InflowModel,
     /// The linearisation of the section model (`analysis.linearisation`).
     pub linearisation: Linearisation,
+    /// Couple the harmonics through the periodic coefficients of the
+    /// Jacobian (`analysis.periodic_coupling`; exact linearisation only).
+    pub periodic_coupling: bool,
 }
 
 impl HarmonicOptions {
@@ -73,6 +78,7 @@ impl HarmonicOptions {
             azimuth_points: case.analysis.azimuth_points,
             inflow: case.analysis.inflow_model,
             linearisation: case.analysis.linearisation,
+            periodic_coupling: case.analysis.periodic_coupling,
         }
     }
 }
@@ -104,7 +110,32 @@ pub enum HarmonicError {
     /// The eigenvalue solver of the damped modes failed.
     #[error("the eigenvalues of the damped aeroelastic system did not converge")]
     Eigen,
+    /// The block Gauss–Seidel iterations of the periodic coupling did not
+    /// converge.
+    #[error(
+        "the periodic coupling (harmonic balance over 0..{harmonics}P) did not converge: the \
+         last of {sweeps} block Gauss–Seidel sweeps still changed the amplitudes by {change:.3e} \
+         of their largest (tolerance {tolerance:.1e}); the blade's periodic coefficients couple \
+         the harmonics too strongly (high advance ratio?): set analysis.periodic_coupling = false"
+    )]
+    CouplingNotConverged {
+        /// Harmonics n.
+        harmonics: usize,
+        /// Sweeps done.
+        sweeps: usize,
+        /// Relative change of the last sweep.
+        change: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
 }
+
+/// Largest number of block Gauss–Seidel sweeps of the periodic coupling.
+pub const COUPLING_SWEEPS: usize = 60;
+
+/// The periodic coupling has converged when a sweep changes no amplitude
+/// by more than this fraction of the largest amplitude.
+pub const COUPLING_TOLERANCE: f64 = 1e-10;
 
 /// Rayleigh damping C_R = α M + β K.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -221,6 +252,19 @@ impl DynamicSystem {
         BandMatrix::dynamic(&self.stiffness, &self.damping, &self.mass, omega)
     }
 
+    /// The factorised K_dyn(ω) for repeated solves (the harmonic balance of
+    /// the periodic coupling solves each harmonic's block many times).
+    pub fn factor(&self, omega: f64) -> Result<FactoredDynamic<'_>, HarmonicError> {
+        let [k, c, m] = &self.scaled;
+        let lu = BandMatrix::dynamic(k, c, m, omega)
+            .lu()
+            .map_err(|source| HarmonicError::Singular { omega, source })?;
+        Ok(FactoredDynamic {
+            lu,
+            scale: &self.scale,
+        })
+    }
+
     /// û = K_dyn(ω)⁻¹ F̂ (10), solved as (S K_dyn S)(S⁻¹û) = S F̂.
     pub fn solve(&self, omega: f64, load: &[Complex64]) -> Result<Vec<Complex64>, HarmonicError> {
         let [k, c, m] = &self.scaled;
@@ -257,6 +301,24 @@ impl DynamicSystem {
             .zip(&self.scale)
             .map(|((a, b), s)| Complex64::new(a * s, b * s))
             .collect())
+    }
+}
+
+/// K_dyn(ω) factorised (banded complex LU of the equilibrated matrix).
+pub struct FactoredDynamic<'a> {
+    lu: crate::banded::BandLu<Complex64>,
+    scale: &'a [f64],
+}
+
+impl FactoredDynamic<'_> {
+    /// û = K_dyn(ω)⁻¹ F̂.
+    pub fn solve(&self, load: &[Complex64]) -> Vec<Complex64> {
+        let mut x: Vec<Complex64> = load.iter().zip(self.scale).map(|(f, s)| f * s).collect();
+        self.lu.solve_in_place(&mut x);
+        for (xi, s) in x.iter_mut().zip(self.scale) {
+            *xi *= s;
+        }
+        x
     }
 }
 
@@ -561,6 +623,16 @@ pub struct HarmonicResponse {
     pub system: DynamicSystem,
     /// Things the user must know.
     pub warnings: Vec<String>,
+    /// The linearisation of the section model used.
+    pub linearisation: Linearisation,
+    /// The exact linearisation's projected loads and matrices (`None` for
+    /// the paper's).
+    pub projected: Option<ProjectedAero>,
+    /// The mean shift of the response (0P, free DOFs), m and rad: zero in
+    /// the paper's method, whose mean is the steady state.
+    pub mean_shift: Vec<f64>,
+    /// Block Gauss–Seidel sweeps of the periodic coupling (0 without it).
+    pub coupling_sweeps: usize,
 }
 
 /// Harmonics of one DOF from the steady value and the amplitude vectors.
@@ -604,8 +676,8 @@ fn motion_loads(
 }
 
 /// The force and moment the inboard node exerts on element `e` (the first
-/// six of its end forces) in the harmonic motion û at ω under the total
-/// dynamic node loads `p` (external plus motion):
+/// six of its end forces) in the harmonic motion û at ω under the element's
+/// total dynamic aerodynamic end loads `fe` (external plus motion):
 /// rows 0..6 of (K_e − ω² M_e + jω (α M_e + β K_e)) û_e − F̂_e.
 fn element_inner_forces(
     model: &BeamModel,
@@ -614,7 +686,7 @@ fn element_inner_forces(
     rayleigh: Rayleigh,
     omega: f64,
     u: &[Complex64],
-    p: [[Complex64; 4]; 2],
+    fe: &[Complex64; 12],
 ) -> [Complex64; 6] {
     let m = model.element_mass(e);
     let map = model.element_dof_indices(e);
@@ -622,16 +694,21 @@ fn element_inner_forces(
         std::array::from_fn(|a| map[a].map_or(Complex64::new(0.0, 0.0), |i| u[i]));
     let ck = Complex64::new(1.0, omega * rayleigh.beta);
     let cm = Complex64::new(-omega * omega, omega * rayleigh.alpha);
-    let w = model.load_matrix(e);
     std::array::from_fn(|a| {
         let (mut ku, mut mu) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
         for b in 0..12 {
             ku += ue[b] * k[a][b];
             mu += ue[b] * m[a][b];
         }
-        let fe: Complex64 = (0..8).map(|c| p[c / 4][c % 4] * w[a][c]).sum();
-        ck * ku + cm * mu - fe
+        ck * ku + cm * mu - fe[a]
     })
+}
+
+/// Element e's consistent end loads of node loads `p` varying linearly
+/// between its nodes (43).
+fn nodal_element_loads(model: &BeamModel, e: usize, p: [[Complex64; 4]; 2]) -> [Complex64; 12] {
+    let w = model.load_matrix(e);
+    std::array::from_fn(|a| (0..8).map(|c| p[c / 4][c % 4] * w[a][c]).sum())
 }
 
 /// The harmonic response of the blade about its steady aeroelastic state.
@@ -676,6 +753,16 @@ pub struct Amplitudes {
     pub amplitudes: Vec<Vec<Complex64>>,
     /// Number of azimuth samples used.
     pub points: usize,
+    /// The linearisation used.
+    pub linearisation: Linearisation,
+    /// The exact linearisation's projected loads and matrices (`None` for
+    /// the paper's, whose loads are `node_loads` and `derivatives`).
+    pub projected: Option<ProjectedAero>,
+    /// The mean shift of the response over the revolution (0P, free DOFs;
+    /// zero in the paper's method), m and rad.
+    pub mean_shift: Vec<f64>,
+    /// Block Gauss–Seidel sweeps of the periodic coupling (0 without it).
+    pub coupling_sweeps: usize,
 }
 
 /// The harmonic response proper: nodal amplitudes û_i, i = 1..n (10).
@@ -697,8 +784,13 @@ pub fn response(
     let points = options.azimuth_points.max(2 * n + 1);
     let rho = op.rho;
     let references = node_references(case, airfoils, model, state);
-    let derivatives = node_derivatives(&references, rho);
     let rayleigh = Rayleigh::from_case(case.structure.damping, modes)?;
+    if options.linearisation == Linearisation::Exact {
+        return exact_response(
+            case, airfoils, model, state, references, rayleigh, n, points, options,
+        );
+    }
+    let derivatives = node_derivatives(&references, rho);
     let system = DynamicSystem::of_model(
         model,
         model.mass(),
@@ -745,6 +837,169 @@ pub fn response(
         loads,
         amplitudes,
         points,
+        linearisation: Linearisation::Paper,
+        projected: None,
+        mean_shift: vec![0.0; model.dofs()],
+        coupling_sweeps: 0,
+    })
+}
+
+/// The harmonic response with the exact linearisation: the excitation and
+/// the revolution-mean Jacobian of the full section model at the sections
+/// of the steady loads, projected onto the beam ([`ProjectedAero`]); the
+/// mean shift (0P) solved with K_std + K_AE.
+#[allow(clippy::too_many_arguments)]
+fn exact_response(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    references: Vec<SectionReference>,
+    rayleigh: Rayleigh,
+    n: usize,
+    points: usize,
+    options: HarmonicOptions,
+) -> Result<Amplitudes, HarmonicError> {
+    let op = &case.operating;
+    let omega = op.omega;
+    let inflow = RotorInflow::new(
+        options.inflow,
+        state.aero.lambda0,
+        omega,
+        case.rotor.radius,
+        op.v_inf,
+        op.alpha_h,
+    );
+    let excitation = Excitation::of(&inflow, op.rho);
+    let wind_angle = wind_angle_harmonics(&inflow, model.node_s(), n, points);
+    let coupled = options.periodic_coupling && excitation == Excitation::Periodic;
+    // The coupling of harmonics p, q ∈ 0..n needs the Jacobian's harmonics
+    // |p − q| ≤ 2n (q < 0 stands for the conjugate of harmonic −q).
+    let jacobian_harmonics = if coupled {
+        (2 * n).min((points - 1) / 2)
+    } else {
+        0
+    };
+    let projected = ProjectedAero::new(
+        case,
+        airfoils,
+        model,
+        state,
+        &inflow,
+        n,
+        jacobian_harmonics,
+        points,
+    );
+    let (k_ae, c_ae) = projected.mean_matrices(model);
+    let system = DynamicSystem::of_model(
+        model,
+        model.mass(),
+        model.stiffness_about(&state.structure),
+        k_ae,
+        c_ae,
+        rayleigh,
+    );
+    let loads: Vec<Vec<Complex64>> = (1..=n).map(|i| projected.load_vector(model, i)).collect();
+    let mut amplitudes = loads
+        .iter()
+        .enumerate()
+        .map(|(h, f)| system.solve((h + 1) as f64 * omega, f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mean_load = projected.load_vector(model, 0);
+    let mut mean_shift: Vec<f64> = system
+        .solve_static(&mean_load)?
+        .iter()
+        .map(|z| z.re)
+        .collect();
+    let mut coupling_sweeps = 0;
+    if coupled {
+        let mut all: Vec<Vec<Complex64>> = Vec::with_capacity(n + 1);
+        all.push(mean_shift.iter().map(|&x| Complex64::new(x, 0.0)).collect());
+        all.append(&mut amplitudes);
+        let mut external = vec![mean_load];
+        external.extend(loads.iter().cloned());
+        coupling_sweeps = harmonic_balance(&system, &projected, model, &external, &mut all, omega)?;
+        amplitudes = all.split_off(1);
+        mean_shift = all[0].iter().map(|z| z.re).collect();
+    }
+    Ok(Amplitudes {
+        sections: references,
+        derivatives: Vec::new(),
+        system,
+        inflow,
+        excitation,
+        wind_angle,
+        node_loads: Vec::new(),
+        loads,
+        amplitudes,
+        points,
+        linearisation: Linearisation::Exact,
+        projected: Some(projected),
+        mean_shift,
+        coupling_sweeps,
+    })
+}
+
+/// The harmonic balance of the periodic coupling (docs/harmonic.md): for
+/// p = 0..n, K_dyn(pΩ) Û_p = F̂_p − s_p Σ_{q≠p} (K_{p−q} + jqΩ C_{p−q}) U_q
+/// (two-sided coefficients, U_−q = conj U_q, s_0 = 1, s_p = 2), by block
+/// Gauss–Seidel sweeps over p with the per-harmonic LU factorisations
+/// computed once, from the uncoupled solution `u` (harmonics 0..=n, updated
+/// in place). Converged when a sweep changes no amplitude by more than
+/// [`COUPLING_TOLERANCE`] of the largest; returns the sweeps done.
+fn harmonic_balance(
+    system: &DynamicSystem,
+    projected: &ProjectedAero,
+    model: &BeamModel,
+    external: &[Vec<Complex64>],
+    u: &mut [Vec<Complex64>],
+    omega: f64,
+) -> Result<usize, HarmonicError> {
+    let n = u.len() - 1;
+    let factors = (0..=n)
+        .map(|p| system.factor(p as f64 * omega))
+        .collect::<Result<Vec<_>, _>>()?;
+    let norm = |v: &[Complex64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    let mut change = f64::INFINITY;
+    for sweep in 1..=COUPLING_SWEEPS {
+        let mut largest_change = 0.0f64;
+        for p in 0..=n {
+            let coupling = projected.coupling(model, p, u, omega);
+            let rhs: Vec<Complex64> = external[p]
+                .iter()
+                .zip(&coupling)
+                .map(|(f, g)| f - g)
+                .collect();
+            let mut next = factors[p].solve(&rhs);
+            if p == 0 {
+                // The mean is real (the coupling of q and −q is a sum of
+                // conjugates).
+                next.iter_mut().for_each(|z| z.im = 0.0);
+            }
+            let d: f64 = next
+                .iter()
+                .zip(&u[p])
+                .map(|(a, b)| (a - b).norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            largest_change = largest_change.max(d);
+            u[p] = next;
+        }
+        let largest = u.iter().map(|v| norm(v)).fold(0.0f64, f64::max);
+        change = if largest > 0.0 {
+            largest_change / largest
+        } else {
+            0.0
+        };
+        if change <= COUPLING_TOLERANCE {
+            return Ok(sweep);
+        }
+    }
+    Err(HarmonicError::CouplingNotConverged {
+        harmonics: n,
+        sweeps: COUPLING_SWEEPS,
+        change,
+        tolerance: COUPLING_TOLERANCE,
     })
 }
 
@@ -770,6 +1025,10 @@ pub fn evaluate(
         loads,
         amplitudes,
         points,
+        linearisation,
+        projected,
+        mean_shift,
+        coupling_sweeps,
     } = solved;
     let rot = &case.rotor;
     let omega = case.operating.omega;
@@ -781,20 +1040,47 @@ pub fn evaluate(
         .map(|e| model.element_stiffness_about(e, omega, &state.structure.stress))
         .collect();
     let mut internal_amp = vec![vec![[Complex64::new(0.0, 0.0); 6]; n]; elements + 1];
-    for (h, (u, p_ext)) in amplitudes.iter().zip(&node_loads).enumerate() {
-        let w = (h + 1) as f64 * omega;
-        let p_motion = motion_loads(&derivatives, u, w);
-        let total: Vec<[Complex64; 4]> = p_ext
-            .iter()
-            .zip(&p_motion)
-            .map(|(a, b)| std::array::from_fn(|c| a[c] + b[c]))
-            .collect();
+    let mut internal_mean = vec![[0.0; 6]; elements + 1];
+    if let Some(p) = &projected {
+        // The response as harmonics 0..=n, the mean shift first.
+        let mut all: Vec<Vec<Complex64>> = Vec::with_capacity(n + 1);
+        all.push(mean_shift.iter().map(|&x| Complex64::new(x, 0.0)).collect());
+        all.extend(amplitudes.iter().cloned());
         for (e, k) in k_elements.iter().enumerate() {
-            internal_amp[e][h] =
-                element_inner_forces(model, e, k, rayleigh, w, u, [total[e], total[e + 1]]);
+            for (h, u) in all.iter().enumerate() {
+                let w = h as f64 * omega;
+                let fe = p.element_loads(model, e, h, &all, omega);
+                let f = element_inner_forces(model, e, k, rayleigh, w, u, &fe);
+                if h == 0 {
+                    internal_mean[e] = f.map(|z| z.re);
+                } else {
+                    internal_amp[e][h - 1] = f;
+                }
+            }
+        }
+    } else {
+        for (h, (u, p_ext)) in amplitudes.iter().zip(&node_loads).enumerate() {
+            let w = (h + 1) as f64 * omega;
+            let p_motion = motion_loads(&derivatives, u, w);
+            let total: Vec<[Complex64; 4]> = p_ext
+                .iter()
+                .zip(&p_motion)
+                .map(|(a, b)| std::array::from_fn(|c| a[c] + b[c]))
+                .collect();
+            for (e, k) in k_elements.iter().enumerate() {
+                let fe = nodal_element_loads(model, e, [total[e], total[e + 1]]);
+                internal_amp[e][h] = element_inner_forces(model, e, k, rayleigh, w, u, &fe);
+            }
         }
     }
-    let u_std = &state.structure.u;
+    let u_mean: Vec<f64> = state
+        .structure
+        .u
+        .iter()
+        .zip(&mean_shift)
+        .map(|(a, b)| a + b)
+        .collect();
+    let u_std = &u_mean;
     let nodes: Vec<NodeResponse> = (0..=elements)
         .map(|j| NodeResponse {
             s: model.node_s()[j],
@@ -803,7 +1089,7 @@ pub fn evaluate(
                 dof_signal(index.map_or(0.0, |i| u_std[i]), &amplitudes, index)
             }),
             internal: std::array::from_fn(|c| Harmonics {
-                mean: state.nodes.get(j).map_or(0.0, |x| x.internal[c]),
+                mean: state.nodes.get(j).map_or(0.0, |x| x.internal[c]) + internal_mean[j][c],
                 amplitudes: internal_amp[j].iter().map(|f| f[c]).collect(),
             }),
         })
@@ -905,6 +1191,10 @@ pub fn evaluate(
         loads,
         system,
         warnings,
+        linearisation,
+        projected,
+        mean_shift,
+        coupling_sweeps,
     })
 }
 
@@ -1123,4 +1413,378 @@ pub fn aeroelastic_modes(
         x.index = i + 1;
     }
     Ok(out)
+}
+
+/// A complex 12 × 12 element matrix (blade frame).
+pub type ComplexElementMatrix = [[Complex64; 12]; 12];
+
+/// A profile over the radius through section values: an Akima spline (as
+/// the steady loads), linear where the values cannot be splined.
+struct Profile {
+    spline: Option<Akima>,
+    values: Vec<f64>,
+}
+
+impl Profile {
+    fn new(radii: &[f64], values: Vec<f64>) -> Profile {
+        Profile {
+            spline: Akima::new(radii, &values),
+            values,
+        }
+    }
+
+    fn at(&self, radii: &[f64], s: f64) -> f64 {
+        match &self.spline {
+            Some(a) => a.eval(s),
+            None => linear_clamped(radii, &self.values, s),
+        }
+    }
+}
+
+/// The dynamic aerodynamic loads of the exact linearisation, projected onto
+/// the beam as the steady loads are: the section model sampled over a
+/// revolution at the radii of the steady load distribution (the blade
+/// element sections and the blade's ends, [`crate::steady::LoadDistribution`]),
+/// Akima splines over the radius through the section values of the
+/// excitation and of the Jacobian, consistent nodal loads F = ∫ Nᵀ p ds and
+/// element matrices −∫ Nᵀ (∂p/∂q) (∂q/∂u) N ds by 5-point Gauss quadrature
+/// per element (N the element's shape functions, appendix 7.1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProjectedAero {
+    /// Section radii, m.
+    pub radii: Vec<f64>,
+    /// The sections over the revolution.
+    pub sections: Vec<RevolutionSample>,
+    /// `stiffness[e][m]`: harmonic m (one-sided; 0 the mean, which is K_AE)
+    /// of element e's aerodynamic stiffness −∂F_e/∂u_e over the revolution.
+    pub stiffness: Vec<Vec<ComplexElementMatrix>>,
+    /// The same of the aerodynamic damping −∂F_e/∂u̇_e (0: C_AE).
+    pub damping: Vec<Vec<ComplexElementMatrix>>,
+    /// `loads[i][e]`: element e's consistent external loads of harmonic i
+    /// (0: the mean shift over the revolution from the steady loads).
+    pub loads: Vec<Vec<[Complex64; 12]>>,
+}
+
+impl ProjectedAero {
+    /// Samples and projects: harmonics 0..=`harmonics` of the excitation,
+    /// 0..=`jacobian_harmonics` of the Jacobian, from `points` azimuths.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        case: &Case,
+        airfoils: &[AirfoilModel],
+        model: &BeamModel,
+        state: &SteadyElastic,
+        inflow: &RotorInflow,
+        harmonics: usize,
+        jacobian_harmonics: usize,
+        points: usize,
+    ) -> ProjectedAero {
+        let air = steady::air_of(case);
+        let periodic = Excitation::of(inflow, air.rho) == Excitation::Periodic;
+        let radii = state.loads.r.clone();
+        let fft = HarmonicAnalysis::new(points);
+        let grid = azimuth_grid(points);
+        let sections: Vec<RevolutionSample> = radii
+            .iter()
+            .map(|&s| {
+                let x = reference_of(
+                    case,
+                    airfoils,
+                    model,
+                    &state.structure.u,
+                    state.aero.lambda0,
+                    s,
+                );
+                if x.w <= 1e-9 || air.rho <= 0.0 {
+                    return RevolutionSample::zero(harmonics, jacobian_harmonics);
+                }
+                let af = &airfoils[steady::section_at(case, s, 0.0).4];
+                let mut r = linearisation::sample_revolution(
+                    af,
+                    &air,
+                    &x,
+                    inflow,
+                    &fft,
+                    &grid,
+                    harmonics,
+                    jacobian_harmonics,
+                );
+                if !periodic {
+                    // An axisymmetric inflow leaves round-off of 1e-17 in
+                    // the Fourier analysis: the excitation is exactly zero,
+                    // the Jacobian constant.
+                    let zero = RevolutionSample::zero(harmonics, jacobian_harmonics);
+                    r.loads = zero.loads;
+                    for (row, z) in r.jacobian.iter_mut().zip(zero.jacobian) {
+                        for (h, hz) in row.iter_mut().zip(z) {
+                            h.amplitudes = hz.amplitudes;
+                        }
+                    }
+                }
+                r
+            })
+            .collect();
+        // Profiles: (re, im) of each harmonic of each quantity.
+        let profile = |f: &dyn Fn(&RevolutionSample) -> &Harmonics, h: usize| {
+            let value = |x: &RevolutionSample| {
+                let g = f(x);
+                if h == 0 {
+                    Complex64::new(g.mean, 0.0)
+                } else {
+                    g.amplitudes[h - 1]
+                }
+            };
+            let re = Profile::new(&radii, sections.iter().map(|x| value(x).re).collect());
+            let im = Profile::new(&radii, sections.iter().map(|x| value(x).im).collect());
+            (re, im)
+        };
+        let load_profiles: Vec<[(Profile, Profile); 4]> = (0..=harmonics)
+            .map(|h| std::array::from_fn(|c| profile(&|x| &x.loads[c], h)))
+            .collect();
+        let jac_profiles: Vec<Vec<(Profile, Profile)>> = (0..=jacobian_harmonics)
+            .map(|h| {
+                (0..MOTION_VARIABLES * 4)
+                    .map(|kc| profile(&|x| &x.jacobian[kc / 4][kc % 4], h))
+                    .collect()
+            })
+            .collect();
+        let eval =
+            |p: &(Profile, Profile), s: f64| Complex64::new(p.0.at(&radii, s), p.1.at(&radii, s));
+        let zero = Complex64::new(0.0, 0.0);
+        let ns = model.node_s();
+        let elements = model.elements();
+        let mut stiffness = Vec::with_capacity(elements.len());
+        let mut damping = Vec::with_capacity(elements.len());
+        let mut loads = vec![Vec::with_capacity(elements.len()); harmonics + 1];
+        for (e, el) in elements.iter().enumerate() {
+            let (sa, sb) = (ns[e], ns[e + 1]);
+            let mut k = vec![[[zero; 12]; 12]; jacobian_harmonics + 1];
+            let mut c = vec![[[zero; 12]; 12]; jacobian_harmonics + 1];
+            let mut f = vec![[zero; 12]; harmonics + 1];
+            for &(xi, weight) in GAUSS.iter() {
+                let s = sa + 0.5 * (1.0 + xi) * (sb - sa);
+                let n = el.shape_in_blade_frame(xi);
+                let jw = weight * 0.5 * el.length;
+                // The loads (p_x, p_y, p_z, m_x) act on the field rows
+                // u_x, u_y, u_z, θ_x.
+                for (h, fh) in f.iter_mut().enumerate() {
+                    let p: [Complex64; 4] = std::array::from_fn(|c| eval(&load_profiles[h][c], s));
+                    for (a, fa) in fh.iter_mut().enumerate() {
+                        *fa += (0..4).map(|c| p[c] * n[c][a]).sum::<Complex64>() * jw;
+                    }
+                }
+                for h in 0..=jacobian_harmonics {
+                    let d: Vec<Complex64> = jac_profiles[h].iter().map(|p| eval(p, s)).collect();
+                    let at = |q: usize, c: usize| d[4 * q + c];
+                    // The motion variables from the DOF field: θ_x (row 3)
+                    // and β = precone − θ_y (row 4) for the stiffness; u̇_y,
+                    // u̇_z, θ̇_x (rows 1, 2, 3) for the damping.
+                    let rk: [[Complex64; 12]; 4] = std::array::from_fn(|c| {
+                        std::array::from_fn(|b| at(2, c) * n[3][b] - at(4, c) * n[4][b])
+                    });
+                    let rc: [[Complex64; 12]; 4] = std::array::from_fn(|c| {
+                        std::array::from_fn(|b| {
+                            at(0, c) * n[1][b] + at(1, c) * n[2][b] + at(3, c) * n[3][b]
+                        })
+                    });
+                    for a in 0..12 {
+                        let g: [f64; 4] = std::array::from_fn(|c| jw * n[c][a]);
+                        for b in 0..12 {
+                            let (mut sk, mut sc) = (zero, zero);
+                            for cc in 0..4 {
+                                sk += rk[cc][b] * g[cc];
+                                sc += rc[cc][b] * g[cc];
+                            }
+                            k[h][a][b] -= sk;
+                            c[h][a][b] -= sc;
+                        }
+                    }
+                }
+            }
+            stiffness.push(k);
+            damping.push(c);
+            for (h, fh) in f.into_iter().enumerate() {
+                loads[h].push(fh);
+            }
+        }
+        ProjectedAero {
+            radii,
+            sections,
+            stiffness,
+            damping,
+            loads,
+        }
+    }
+
+    /// The number of Jacobian harmonics kept (0: the mean only).
+    pub fn jacobian_harmonics(&self) -> usize {
+        self.stiffness.first().map_or(0, |k| k.len() - 1)
+    }
+
+    /// Assembles the mean element matrices: (K_AE, C_AE).
+    pub fn mean_matrices(&self, model: &BeamModel) -> (BandMatrix<f64>, BandMatrix<f64>) {
+        let n = model.dofs();
+        let mut k = BandMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
+        let mut c = BandMatrix::zeros(n, HALF_BANDWIDTH, HALF_BANDWIDTH);
+        for e in 0..self.stiffness.len() {
+            let map = model.element_dof_indices(e);
+            for (a, ia) in map.iter().enumerate() {
+                let Some(i) = *ia else { continue };
+                for (b, ib) in map.iter().enumerate() {
+                    let Some(j) = *ib else { continue };
+                    k.add(i, j, self.stiffness[e][0][a][b].re);
+                    c.add(i, j, self.damping[e][0][a][b].re);
+                }
+            }
+        }
+        (k, c)
+    }
+
+    /// The external load vector of harmonic i (0: the mean shift), free DOFs.
+    pub fn load_vector(&self, model: &BeamModel, i: usize) -> Vec<Complex64> {
+        let mut f = vec![Complex64::new(0.0, 0.0); model.dofs()];
+        for (e, fe) in self.loads[i].iter().enumerate() {
+            for (a, ia) in model.element_dof_indices(e).iter().enumerate() {
+                if let Some(j) = *ia {
+                    f[j] += fe[a];
+                }
+            }
+        }
+        f
+    }
+
+    /// Two-sided Fourier coefficient m of element e's (stiffness, damping):
+    /// K_0 the mean, K_m = K̂_m/2, K_−m = conj(K̂_m)/2, zero beyond the
+    /// harmonics kept.
+    fn two_sided(
+        &self,
+        e: usize,
+        m: isize,
+    ) -> Option<(ComplexElementMatrix, ComplexElementMatrix)> {
+        let top = self.jacobian_harmonics() as isize;
+        if m.abs() > top {
+            return None;
+        }
+        let (k, c) = (
+            &self.stiffness[e][m.unsigned_abs()],
+            &self.damping[e][m.unsigned_abs()],
+        );
+        if m == 0 {
+            return Some((*k, *c));
+        }
+        let f = |z: Complex64| if m > 0 { z * 0.5 } else { z.conj() * 0.5 };
+        Some((k.map(|r| r.map(f)), c.map(|r| r.map(f))))
+    }
+
+    /// Element e's aerodynamic end loads (external minus motion-dependent,
+    /// blade frame) of harmonic `i` (0: the mean) in the periodic response
+    /// `u` (one-sided amplitudes of harmonics 0..=n on the free DOFs; u[0]
+    /// the mean shift) at rotor speed Ω: F̂_e,i − Ĝ_e,i with, two-sided,
+    /// G_i = Σ_q (K_{i−q} + jqΩ C_{i−q}) U_q (Ĝ_i = 2 G_i for i ≥ 1).
+    pub fn element_loads(
+        &self,
+        model: &BeamModel,
+        e: usize,
+        i: usize,
+        u: &[Vec<Complex64>],
+        omega: f64,
+    ) -> [Complex64; 12] {
+        let map = model.element_dof_indices(e);
+        let zero = Complex64::new(0.0, 0.0);
+        let n = u.len() as isize - 1;
+        let mut g = [zero; 12];
+        for q in -n..=n {
+            let Some((k, c)) = self.two_sided(e, i as isize - q) else {
+                continue;
+            };
+            let side = |j: usize| {
+                let z = map[j].map_or(zero, |x| u[q.unsigned_abs()][x]);
+                match q.cmp(&0) {
+                    std::cmp::Ordering::Equal => z,
+                    std::cmp::Ordering::Greater => z * 0.5,
+                    std::cmp::Ordering::Less => z.conj() * 0.5,
+                }
+            };
+            let ue: [Complex64; 12] = std::array::from_fn(side);
+            let jq = Complex64::new(0.0, q as f64 * omega);
+            for a in 0..12 {
+                for b in 0..12 {
+                    g[a] += (k[a][b] + jq * c[a][b]) * ue[b];
+                }
+            }
+        }
+        let scale = if i == 0 { 1.0 } else { 2.0 };
+        std::array::from_fn(|a| self.loads[i][e][a] - g[a] * scale)
+    }
+
+    /// The coupling force of harmonic p from the other harmonics of `u`
+    /// (one-sided, 0..=n), free DOFs: s_p Σ_{q≠p} (K_{p−q} + jqΩ C_{p−q}) U_q
+    /// (see [`Self::element_loads`]).
+    pub fn coupling(
+        &self,
+        model: &BeamModel,
+        p: usize,
+        u: &[Vec<Complex64>],
+        omega: f64,
+    ) -> Vec<Complex64> {
+        let zero = Complex64::new(0.0, 0.0);
+        let mut out = vec![zero; model.dofs()];
+        let n = u.len() as isize - 1;
+        let scale = if p == 0 { 1.0 } else { 2.0 };
+        for e in 0..self.stiffness.len() {
+            let map = model.element_dof_indices(e);
+            let mut g = [zero; 12];
+            for q in -n..=n {
+                if q == p as isize {
+                    continue;
+                }
+                let Some((k, c)) = self.two_sided(e, p as isize - q) else {
+                    continue;
+                };
+                let factor = match q.cmp(&0) {
+                    std::cmp::Ordering::Equal => 1.0,
+                    _ => 0.5,
+                };
+                let ue: [Complex64; 12] = std::array::from_fn(|j| {
+                    let z = map[j].map_or(zero, |x| u[q.unsigned_abs()][x]);
+                    if q < 0 { z.conj() * factor } else { z * factor }
+                });
+                let jq = Complex64::new(0.0, q as f64 * omega);
+                for a in 0..12 {
+                    let mut acc = zero;
+                    for b in 0..12 {
+                        acc += (k[a][b] + jq * c[a][b]) * ue[b];
+                    }
+                    g[a] += acc;
+                }
+            }
+            for (a, ia) in map.iter().enumerate() {
+                if let Some(i) = *ia {
+                    out[i] += g[a] * scale;
+                }
+            }
+        }
+        out
+    }
+
+    /// Element e's aerodynamic end loads of the 1P load pattern with the
+    /// response `u` to it at ω (rad/s), with the mean matrices: F̂_e,1 −
+    /// (K_AE,e + jω C_AE,e) û_e (for transfer functions).
+    pub fn pattern_loads(
+        &self,
+        model: &BeamModel,
+        e: usize,
+        u: &[Complex64],
+        omega: f64,
+    ) -> [Complex64; 12] {
+        let map = model.element_dof_indices(e);
+        let zero = Complex64::new(0.0, 0.0);
+        let ue: [Complex64; 12] = std::array::from_fn(|j| map[j].map_or(zero, |x| u[x]));
+        let (k, c) = (&self.stiffness[e][0], &self.damping[e][0]);
+        let jw = Complex64::new(0.0, omega);
+        std::array::from_fn(|a| {
+            let g: Complex64 = (0..12).map(|b| (k[a][b] + jw * c[a][b]) * ue[b]).sum();
+            self.loads[1][e][a] - g
+        })
+    }
 }

@@ -45,6 +45,7 @@ use crate::beam::{BeamModel, dof_index};
 use crate::case::Case;
 use crate::harmonic::{self, Rayleigh};
 use crate::inflow::{Excitation, HarmonicAnalysis, Harmonics, RotorInflow, SectionInflow};
+use crate::interp::Akima;
 use crate::modal::Mode;
 use crate::steady::{self, SteadyElastic};
 
@@ -70,6 +71,20 @@ pub enum Aero {
     Linear,
 }
 
+/// How the aerodynamic loads reach the structure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoadProjection {
+    /// Like the steady loads: the section model at the radii of the steady
+    /// load distribution (the blade-element sections and the blade's ends)
+    /// with the motion of the finite-element field there, Akima splines
+    /// through the sections, consistent nodal loads by Gauss quadrature (the
+    /// default; the projection of the exact harmonic method).
+    Sections,
+    /// At the structural nodes, the loads varying linearly between them
+    /// (43) (the projection of the paper's harmonic method).
+    Nodes,
+}
+
 /// Settings of the time integration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TransientOptions {
@@ -89,6 +104,8 @@ pub struct TransientOptions {
     pub fixed: bool,
     /// Which aerodynamics.
     pub aero: Aero,
+    /// How the aerodynamic loads reach the structure.
+    pub projection: LoadProjection,
     /// Harmonics of the Fourier analysis of the last revolution.
     pub harmonics: usize,
     /// Without a periodic excitation (axisymmetric inflow, in vacuo) return
@@ -108,6 +125,7 @@ impl TransientOptions {
             min_revolutions: 2,
             fixed: false,
             aero: Aero::Full,
+            projection: LoadProjection::Sections,
             harmonics: case.analysis.harmonics,
             steady_shortcut: true,
         }
@@ -196,6 +214,91 @@ struct NodeAero<'a> {
     airfoil: &'a AirfoilModel,
     /// Section loads in the steady state (the offset of the perturbation).
     steady: [f64; 4],
+    /// The steady finite-element field there (sections only), m and rad.
+    field: [f64; 6],
+}
+
+/// The section loads p − p_std of the state (u, u̇) at azimuth ψ at the
+/// radii of `nodes` (sections of the steady loads), with the motion of the
+/// finite-element field there.
+#[allow(clippy::too_many_arguments)]
+fn section_load_change(
+    nodes: &[NodeAero],
+    model: &BeamModel,
+    air: &aero::Air,
+    inflow: &RotorInflow,
+    approx: Approximations,
+    u: &[f64],
+    v: &[f64],
+    psi: f64,
+    ramp: f64,
+) -> Vec<[f64; 4]> {
+    let (sp, cp) = psi.sin_cos();
+    nodes
+        .iter()
+        .map(|n| {
+            let x = &n.reference;
+            if x.w <= 1e-9 || air.rho == 0.0 {
+                return [0.0; 4];
+            }
+            // The change of the field from the steady state: the section
+            // references carry the steady twist and flap slope as the steady
+            // loads do (linear between the nodes), the shape functions
+            // interpolate the motion.
+            let at = model.displacement_at(u, x.r);
+            let d: [f64; 6] = std::array::from_fn(|k| at[k] - n.field[k]);
+            let dv = model.displacement_at(v, x.r);
+            let full = inflow.at_trig(x.r, sp, cp);
+            let f = SectionInflow {
+                u_t: x.u_t + ramp * (full.u_t - x.u_t),
+                u_p: x.u_p + ramp * (full.u_p - x.u_p),
+                u_r: ramp * full.u_r,
+                phi_dot: ramp * full.phi_dot,
+            };
+            let m = SectionMotion {
+                u_y_dot: dv[1],
+                u_z_dot: dv[2],
+                twist: x.twist + d[3],
+                twist_rate: dv[3],
+                flap_slope: x.flap_slope - d[4],
+            };
+            let p = aero::quasi_steady(n.airfoil, air, x, &f, &m, approx).vector();
+            std::array::from_fn(|k| p[k] - n.steady[k])
+        })
+        .collect()
+}
+
+/// Akima splines through section loads (linear where they cannot be splined).
+struct SectionSplines<'a> {
+    radii: &'a [f64],
+    values: Vec<[f64; 4]>,
+    splines: Vec<Option<Akima>>,
+}
+
+impl<'a> SectionSplines<'a> {
+    fn new(radii: &'a [f64], values: Vec<[f64; 4]>) -> SectionSplines<'a> {
+        let splines = (0..4)
+            .map(|c| {
+                let v: Vec<f64> = values.iter().map(|p| p[c]).collect();
+                Akima::new(radii, &v)
+            })
+            .collect();
+        SectionSplines {
+            radii,
+            values,
+            splines,
+        }
+    }
+
+    fn at(&self, s: f64) -> [f64; 4] {
+        std::array::from_fn(|c| match &self.splines[c] {
+            Some(a) => a.eval(s),
+            None => {
+                let v: Vec<f64> = self.values.iter().map(|p| p[c]).collect();
+                crate::interp::linear_clamped(self.radii, &v, s)
+            }
+        })
+    }
 }
 
 /// The node loads p − p_std of the state (u, u̇) at azimuth ψ.
@@ -296,9 +399,43 @@ pub fn solve(
                 reference: x,
                 airfoil,
                 steady,
+                field: [0.0; 6],
             }
         })
         .collect();
+
+    // The sections of the steady loads, for the projection like the steady
+    // loads.
+    let radii = state.loads.r.clone();
+    let section_nodes: Vec<NodeAero> = match options.projection {
+        LoadProjection::Nodes => Vec::new(),
+        LoadProjection::Sections => radii
+            .iter()
+            .map(|&r| {
+                let x = harmonic::reference_at(case, airfoils, model, state, r);
+                let airfoil = &airfoils[steady::section_at(case, x.r, 0.0).4];
+                let rest = SectionInflow {
+                    u_t: x.u_t,
+                    u_p: x.u_p,
+                    u_r: 0.0,
+                    phi_dot: 0.0,
+                };
+                let steady = if x.w > 1e-9 && air.rho > 0.0 {
+                    aero::quasi_steady(airfoil, &air, &x, &rest, &SectionMotion::steady(&x), approx)
+                        .vector()
+                } else {
+                    [0.0; 4]
+                };
+                NodeAero {
+                    field: model.displacement_at(&state.structure.u, x.r),
+                    reference: x,
+                    airfoil,
+                    steady,
+                }
+            })
+            .collect(),
+    };
+    let projection = options.projection;
 
     // Constant parts: K0 = K_L + K_SP + K_PM, M, C_R, the steady loads.
     let mass = model.mass();
@@ -342,8 +479,27 @@ pub fn solve(
         }
     };
     let external = |u: &[f64], v: &[f64], psi: f64, ramp: f64| -> Vec<f64> {
-        let dp = load_change(&nodes, case, &air, &inflow, approx, u, v, psi, ramp);
-        let f = model.distributed_load_vector(&dp);
+        let f = match projection {
+            LoadProjection::Nodes => {
+                let dp = load_change(&nodes, case, &air, &inflow, approx, u, v, psi, ramp);
+                model.distributed_load_vector(&dp)
+            }
+            LoadProjection::Sections => {
+                let dp = section_load_change(
+                    &section_nodes,
+                    model,
+                    &air,
+                    &inflow,
+                    approx,
+                    u,
+                    v,
+                    psi,
+                    ramp,
+                );
+                let splines = SectionSplines::new(&radii, dp);
+                model.distributed_load_vector_fn(&|s| splines.at(s))
+            }
+        };
         f_steady.iter().zip(&f).map(|(a, b)| a + b).collect()
     };
     let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
@@ -367,14 +523,37 @@ pub fn solve(
     // Root loads: element 0's inner-end forces with inertia and damping.
     let root_at = |u: &[f64], v: &[f64], a: &[f64], t: f64| -> [f64; 6] {
         let psi = omega * t;
-        let dp = load_change(&nodes, case, &air, &inflow, approx, u, v, psi, ramp_at(t));
-        let (s0, s1) = (model.node_s()[0], model.node_s()[1]);
         let stress = model.stress(u, omega);
-        let static_part = model.element_end_forces(0, u, omega, &stress, &|s| {
-            let r = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
-            let base = state.loads.at(s);
-            std::array::from_fn(|c| base[c] + (1.0 - r) * dp[0][c] + r * dp[1][c])
-        });
+        let static_part = match projection {
+            LoadProjection::Nodes => {
+                let dp = load_change(&nodes, case, &air, &inflow, approx, u, v, psi, ramp_at(t));
+                let (s0, s1) = (model.node_s()[0], model.node_s()[1]);
+                model.element_end_forces(0, u, omega, &stress, &|s| {
+                    let r = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+                    let base = state.loads.at(s);
+                    std::array::from_fn(|c| base[c] + (1.0 - r) * dp[0][c] + r * dp[1][c])
+                })
+            }
+            LoadProjection::Sections => {
+                let dp = section_load_change(
+                    &section_nodes,
+                    model,
+                    &air,
+                    &inflow,
+                    approx,
+                    u,
+                    v,
+                    psi,
+                    ramp_at(t),
+                );
+                let splines = SectionSplines::new(&radii, dp);
+                model.element_end_forces(0, u, omega, &stress, &|s| {
+                    let base = state.loads.at(s);
+                    let d = splines.at(s);
+                    std::array::from_fn(|c| base[c] + d[c])
+                })
+            }
+        };
         let ae = model.element_vector(0, a);
         let ve = model.element_vector(0, v);
         std::array::from_fn(|r| {

@@ -351,7 +351,7 @@ fn amplitudes_are_linear_in_small_advance_ratio() {
 /// own).
 #[test]
 fn one_harmonic_versus_five() {
-    let s = setup(example(&[]));
+    let s = setup(example(&["analysis.linearisation=paper"]));
     let (one, five) = (respond(&s, 1), respond(&s, 5));
     assert_eq!(one.tip[2].amplitudes[0], five.tip[2].amplitudes[0]);
     let a1 = one.tip[2].amplitudes[0].norm();
@@ -377,7 +377,10 @@ fn one_harmonic_versus_five() {
 /// lagging mass, so there the inertia term carries ω² + Ω².
 #[test]
 fn root_loads_balance_aerodynamic_and_inertia_forces() {
-    let s = setup(example(&["structure.damping_ratio=0"]));
+    let s = setup(example(&[
+        "structure.damping_ratio=0",
+        "analysis.linearisation=paper",
+    ]));
     let r = respond(&s, 2);
     let op = &s.case.operating;
     let refs = &r.sections;
@@ -460,7 +463,7 @@ fn damped_modes_in_vacuo_and_in_air() {
 /// at Ω.
 #[test]
 fn transfer_function_and_magnification() {
-    let s = setup(example(&[]));
+    let s = setup(example(&["analysis.linearisation=paper"]));
     let r = respond(&s, 1);
     let sys = system(&s);
     let probe = harmonic::displacement_probe(&s.model, 0.75, 2);
@@ -574,7 +577,7 @@ fn warnings_flag_resonance() {
 /// rotating-frame bending reaches the hub at 2P.
 #[test]
 fn hub_loads_of_the_example() {
-    let s = setup(example(&[]));
+    let s = setup(example(&["analysis.linearisation=paper"]));
     let r = respond(&s, 5);
     let t = s.state.aero.thrust;
     assert!(

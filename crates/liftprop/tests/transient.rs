@@ -2,12 +2,14 @@
 //! with the harmonic method.
 
 use liftprop::beam::BeamModel;
-use liftprop::case::{Case, Override};
+use liftprop::case::{Case, Linearisation, Override};
 use liftprop::harmonic::{self, HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::Excitation;
 use liftprop::modal::Mode;
 use liftprop::steady::{self, SteadyElastic};
-use liftprop::transient::{self, Aero, TransientError, TransientOptions, TransientResponse};
+use liftprop::transient::{
+    self, Aero, LoadProjection, TransientError, TransientOptions, TransientResponse,
+};
 use liftprop::{airfoil, modal};
 
 struct Setup {
@@ -37,8 +39,14 @@ fn setup(sets: &[&str]) -> Setup {
 }
 
 fn run(s: &Setup, aero: Aero) -> Result<TransientResponse, TransientError> {
+    // The projection of the loads that matches the case's harmonic variant.
+    let projection = match s.case.analysis.linearisation {
+        Linearisation::Exact => LoadProjection::Sections,
+        Linearisation::Paper => LoadProjection::Nodes,
+    };
     let options = TransientOptions {
         aero,
+        projection,
         ..TransientOptions::from_case(&s.case)
     };
     transient::solve(&s.case, &s.airfoils, &s.model, &s.state, &s.modes, options)
@@ -214,7 +222,7 @@ fn a_nearly_axisymmetric_inflow_is_marched_to_a_linear_response() {
 /// 75 % radius flap, lag and twist, and the root flap bending.
 #[test]
 fn linear_transient_agrees_with_the_harmonic_method() {
-    let s = setup(&["operating.v_inf=5"]);
+    let s = setup(&["operating.v_inf=5", "analysis.linearisation=paper"]);
     let h = harmonic(&s);
     let t = run(&s, Aero::Linear).unwrap();
     assert!(t.converged && t.revolutions >= 2);
@@ -246,7 +254,7 @@ fn linear_transient_agrees_with_the_harmonic_method() {
 /// is reported and stays below 15 % (the paper sees about 10 %).
 #[test]
 fn full_transient_deviates_moderately_on_the_example() {
-    let s = setup(&[]);
+    let s = setup(&["analysis.linearisation=paper"]);
     let h = harmonic(&s);
     let t = run(&s, Aero::Full).unwrap();
     let (a, b) = (h.tip[2].amplitudes[0], t.tip[2].amplitudes[0]);
@@ -259,6 +267,61 @@ fn full_transient_deviates_moderately_on_the_example() {
         100.0 * dev
     );
     assert!(t.revolutions <= 10, "{} revolutions", t.revolutions);
+}
+
+/// The exact linearisation against the full transient (both projecting the
+/// loads from the sections) at v∞ = 10 m/s (μ = 0.047), the targets of
+/// issue 17: tip u_z mean and 1P within 1 %, root flap bending 1P within
+/// 1 %, root lag bending and tip twist 1P within 5 % and 5°, phases of the
+/// 1P within 1°. Measured (release build): tip u_z mean −0.17 %, 1P +0.65 %
+/// and −0.38°; root flap bending +0.12 %; root lag bending +2.5 %; tip twist
+/// −0.41 %.
+#[test]
+fn exact_harmonic_agrees_with_the_full_transient_at_10_m_s() {
+    let s = setup(&["operating.v_inf=10"]);
+    let h = harmonic(&s);
+    let t = run(&s, Aero::Full).unwrap();
+    let mean = t.tip[2].mean / h.tip[2].mean - 1.0;
+    assert!(mean.abs() < 0.01, "tip u_z mean {:.3} %", 100.0 * mean);
+    let pairs = [
+        (
+            "tip u_z",
+            h.tip[2].amplitudes[0],
+            t.tip[2].amplitudes[0],
+            0.01,
+        ),
+        (
+            "root M_y",
+            h.root[4].amplitudes[0],
+            t.root[4].amplitudes[0],
+            0.01,
+        ),
+        (
+            "root M_z",
+            h.root[5].amplitudes[0],
+            t.root[5].amplitudes[0],
+            0.05,
+        ),
+        (
+            "tip θ_x",
+            h.tip[3].amplitudes[0],
+            t.tip[3].amplitudes[0],
+            0.05,
+        ),
+    ];
+    for (name, a, b, tol) in pairs {
+        let dev = b.norm() / a.norm() - 1.0;
+        let dphase = (b / a).arg().to_degrees();
+        println!("{name} 1P: {:.3} %, {dphase:.2}°", 100.0 * dev);
+        assert!(dev.abs() < tol, "{name}: {:.3} %", 100.0 * dev);
+        assert!(dphase.abs() < 1.0, "{name}: {dphase:.2}°");
+    }
+    let (a, b) = (h.root[2].amplitudes[1], t.root[2].amplitudes[1]);
+    println!(
+        "root F_z 2P: harmonic {a:.4}, transient {b:.4}: {:.2} %, {:.1}°",
+        100.0 * (b.norm() / a.norm() - 1.0),
+        (b / a).arg().to_degrees()
+    );
 }
 
 /// A run that cannot become periodic within its maximum says so.

@@ -57,6 +57,50 @@ pub struct Coefficients {
     pub clamped: bool,
 }
 
+/// Derivatives of (c_l, c_d, c_m) at one operating point: with respect to
+/// α (1/rad), to the Reynolds number and to the Mach number, each in the
+/// order (c_l, c_d, c_m). Between tables the coefficients are linear in
+/// ln Re and in M, so the Re and M derivatives are those of the bracketing
+/// pieces (zero where Re or M is clamped to the tables).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Slopes {
+    /// ∂(c_l, c_d, c_m)/∂α, 1/rad.
+    pub alpha: [f64; 3],
+    /// ∂(c_l, c_d, c_m)/∂Re.
+    pub reynolds: [f64; 3],
+    /// ∂(c_l, c_d, c_m)/∂M.
+    pub mach: [f64; 3],
+}
+
+impl Slopes {
+    /// a + w (b − a) of values and slopes, with the weight's own derivative
+    /// `dw` (per unit of the blended variable) added to the `Re` (`on_re`)
+    /// or Mach slopes.
+    fn blend(
+        a: (Coefficients, Slopes),
+        b: (Coefficients, Slopes),
+        w: f64,
+        dw: f64,
+        on_re: bool,
+    ) -> (Coefficients, Slopes) {
+        let c = PolarSet::blend(a.0, b.0, w);
+        let l = |x: [f64; 3], y: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|k| x[k] + w * (y[k] - x[k]))
+        };
+        let diff = [b.0.cl - a.0.cl, b.0.cd - a.0.cd, b.0.cm - a.0.cm];
+        let mut s = Slopes {
+            alpha: l(a.1.alpha, b.1.alpha),
+            reynolds: l(a.1.reynolds, b.1.reynolds),
+            mach: l(a.1.mach, b.1.mach),
+        };
+        let target = if on_re { &mut s.reynolds } else { &mut s.mach };
+        for k in 0..3 {
+            target[k] += dw * diff[k];
+        }
+        (c, s)
+    }
+}
+
 /// Why an airfoil could not be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AirfoilError {
@@ -239,6 +283,37 @@ impl Polar {
     }
 }
 
+impl Polar {
+    /// Coefficients at α (rad) and their α-derivatives (c_l, c_d, c_m), 1/rad:
+    /// those of the splines in the tabulated range, central differences of
+    /// the post-stall model outside it.
+    pub fn eval_with_slopes(&self, alpha: f64) -> (Coefficients, [f64; 3]) {
+        let a = wrap(alpha);
+        let t = &self.table;
+        let (lo, hi) = (t.alpha[0], t.alpha[t.alpha.len() - 1]);
+        if (lo..=hi).contains(&a) {
+            let piece = self.cl.locate(a);
+            let (cl, dcl) = self.cl.eval_in(piece, a);
+            let (cd, dcd) = self.cd.eval_in(piece, a);
+            let (cm, dcm) = self.cm.eval_in(piece, a);
+            let c = Coefficients {
+                cl,
+                cd,
+                cm,
+                cl_alpha: dcl,
+                post_stall: false,
+                clamped: false,
+            };
+            return (c, [dcl, dcd, dcm]);
+        }
+        let c = self.eval(a);
+        let h = 1e-6;
+        let (up, down) = (self.eval(a + h), self.eval(a - h));
+        let d = |f: fn(&Coefficients) -> f64| (f(&up) - f(&down)) / (2.0 * h);
+        (c, [d(|x| x.cl), d(|x| x.cd), d(|x| x.cm)])
+    }
+}
+
 /// Polars over (Re, M): tables grouped by Mach number, each group sorted by Re.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolarSet {
@@ -361,6 +436,55 @@ impl PolarSet {
     }
 }
 
+impl PolarSet {
+    fn group_with_slopes(g: &[Polar], logs: &[f64], alpha: f64, re: f64) -> (Coefficients, Slopes) {
+        let (k, w, clamped) = Self::bracket(logs, re.max(1.0).ln());
+        let one = |p: &Polar| {
+            let (c, a) = p.eval_with_slopes(alpha);
+            (
+                c,
+                Slopes {
+                    alpha: a,
+                    ..Slopes::default()
+                },
+            )
+        };
+        let mut out = if g.len() == 1 {
+            one(&g[k])
+        } else {
+            // c = c_k + w (c_k+1 − c_k), w linear in ln Re: dw/dRe = 1/(Re Δln Re).
+            let dw = if clamped || re <= 1.0 {
+                0.0
+            } else {
+                1.0 / (re * (logs[k + 1] - logs[k]))
+            };
+            Slopes::blend(one(&g[k]), one(&g[k + 1]), w, dw, true)
+        };
+        out.0.clamped |= clamped;
+        out
+    }
+
+    /// Coefficients at α (rad), Re, M and their derivatives with respect to
+    /// α, Re and M (see [`Slopes`]).
+    pub fn eval_with_slopes(&self, alpha: f64, re: f64, mach: f64) -> (Coefficients, Slopes) {
+        let (k, w, clamped) = Self::bracket(&self.machs, mach);
+        let a = Self::group_with_slopes(&self.groups[k].1, &self.log_re[k], alpha, re);
+        let mut out = if self.groups.len() == 1 {
+            a
+        } else {
+            let b = Self::group_with_slopes(&self.groups[k + 1].1, &self.log_re[k + 1], alpha, re);
+            let dw = if clamped {
+                0.0
+            } else {
+                1.0 / (self.machs[k + 1] - self.machs[k])
+            };
+            Slopes::blend(a, b, w, dw, false)
+        };
+        out.0.clamped |= clamped;
+        out
+    }
+}
+
 /// An airfoil's aerodynamic model.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AirfoilModel {
@@ -397,6 +521,26 @@ impl AirfoilModel {
                 post_stall: false,
                 clamped: false,
             },
+        }
+    }
+
+    /// Coefficients at α (rad), Re, M with their derivatives with respect to
+    /// α, Re and M (the exact linearisation differentiates the polar).
+    pub fn coefficients_and_slopes(
+        &self,
+        alpha: f64,
+        re: f64,
+        mach: f64,
+    ) -> (Coefficients, Slopes) {
+        match self {
+            AirfoilModel::Tables(set) => set.eval_with_slopes(alpha, re, mach),
+            AirfoilModel::Thin { cl_alpha, .. } => (
+                self.coefficients(alpha, re, mach),
+                Slopes {
+                    alpha: [*cl_alpha, 0.0, 0.0],
+                    ..Slopes::default()
+                },
+            ),
         }
     }
 

@@ -241,6 +241,9 @@ pub struct Analysis {
     /// The linearisation of the section model in the harmonic method
     /// (`analysis.linearisation`).
     pub linearisation: Linearisation,
+    /// Couple the harmonics through the periodic coefficients of the
+    /// linearisation (harmonic balance, `analysis.periodic_coupling`).
+    pub periodic_coupling: bool,
 }
 
 /// How the harmonic method linearises the quasi-steady section model

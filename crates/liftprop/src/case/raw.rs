@@ -194,4 +194,5 @@ pub(crate) struct RawAnalysis {
     pub steady_inflow: Option<String>,
     pub inflow_model: Option<String>,
     pub linearisation: Option<String>,
+    pub periodic_coupling: Option<bool>,
 }

@@ -645,6 +645,14 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
             Linearisation::Exact
         }
     };
+    let periodic_coupling = a.periodic_coupling.unwrap_or(false);
+    if periodic_coupling && linearisation == Linearisation::Paper {
+        c.problem(
+            "analysis.periodic_coupling",
+            "true needs analysis.linearisation = \"exact\": the paper's linearisation has \
+             constant coefficients, nothing couples its harmonics",
+        );
+    }
     let analysis = Analysis {
         harmonics,
         azimuth_points,
@@ -652,6 +660,7 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         steady_inflow,
         inflow_model,
         linearisation,
+        periodic_coupling,
     };
 
     Case {

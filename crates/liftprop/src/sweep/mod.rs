@@ -373,6 +373,7 @@ fn structural(case: &Case) -> Case {
         steady_inflow: case::SteadyInflow::Uniform,
         inflow_model: crate::inflow::InflowModel::Drees,
         linearisation: case::Linearisation::Exact,
+        periodic_coupling: false,
     };
     c
 }
