@@ -324,6 +324,51 @@ fn exact_harmonic_agrees_with_the_full_transient_at_10_m_s() {
     );
 }
 
+/// The exact linearisation with periodic coupling (harmonic balance over
+/// 0..5P) against the full transient at v∞ = 10 m/s, the targets of issue
+/// 17 (item 7): tip u_z mean and 1P within 1 %, root flap bending 1P within
+/// 1 %, root lag bending and tip twist 1P within 5 % (and 5°), root flap
+/// shear 2P with the right sign within 10 %. Measured: 7 sweeps; tip u_z
+/// mean +0.12 %, 1P +0.31 % and −0.30°; root M_y −0.17 %; root M_z +2.0 %;
+/// tip θ_x +0.22 %; root F_z 2P −6.2 % and 2.5° (uncoupled: +134 %, −109°).
+#[test]
+fn periodic_coupling_against_the_full_transient_at_10_m_s() {
+    let s = setup(&["operating.v_inf=10", "analysis.periodic_coupling=true"]);
+    let h = harmonic(&s);
+    let t = run(&s, Aero::Full).unwrap();
+    println!("coupling sweeps {}", h.coupling_sweeps);
+    assert!(h.coupling_sweeps > 0);
+    let mean = t.tip[2].mean / h.tip[2].mean - 1.0;
+    println!("coupled tip u_z mean {:.3} %", 100.0 * mean);
+    let pairs = [
+        ("tip u_z", h.tip[2].amplitudes[0], t.tip[2].amplitudes[0]),
+        ("root M_y", h.root[4].amplitudes[0], t.root[4].amplitudes[0]),
+        ("root M_z", h.root[5].amplitudes[0], t.root[5].amplitudes[0]),
+        ("tip θ_x", h.tip[3].amplitudes[0], t.tip[3].amplitudes[0]),
+        (
+            "root F_z 2P",
+            h.root[2].amplitudes[1],
+            t.root[2].amplitudes[1],
+        ),
+    ];
+    let tolerances = [0.01, 0.01, 0.05, 0.05, 0.10];
+    for ((name, a, b), tol) in pairs.into_iter().zip(tolerances) {
+        let dev = b.norm() / a.norm() - 1.0;
+        let phase = (b / a).arg().to_degrees();
+        println!(
+            "coupled {name}: harmonic {a:.4}, transient {b:.4}: {:.3} %, {phase:.2}°",
+            100.0 * dev
+        );
+        assert!(dev.abs() < tol, "{name}: {:.3} %", 100.0 * dev);
+        // The right sign: the phase within 5° (the 1P within 1°).
+        assert!(
+            phase.abs() < if tol < 0.1 { 1.0 } else { 5.0 },
+            "{name}: {phase:.2}°"
+        );
+    }
+    assert!(mean.abs() < 0.01);
+}
+
 /// A run that cannot become periodic within its maximum says so.
 #[test]
 fn non_periodic_is_an_error() {
