@@ -16,7 +16,8 @@ use num_complex::Complex64;
 use std::f64::consts::TAU;
 
 fn example(sets: &[&str]) -> Case {
-    let o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    let mut o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    o.push(Override::parse("analysis.linearisation=exact").unwrap());
     Case::example(&o).unwrap()
 }
 

@@ -218,7 +218,7 @@ fn a_nearly_axisymmetric_inflow_is_marched_to_a_linear_response() {
 
 /// With the harmonic method's own approximations (`--aero linear`) and a small
 /// advance ratio the transient and the harmonic result agree in the 1P
-/// amplitude within 1 % and the phase within 2° (DESIGN.md §3.6): the tip and
+/// amplitude within 1 % and the phase within 2° (docs/transient.md): the tip and
 /// 75 % radius flap, lag and twist, and the root flap bending.
 #[test]
 fn linear_transient_agrees_with_the_harmonic_method() {
@@ -278,7 +278,7 @@ fn full_transient_deviates_moderately_on_the_example() {
 /// −0.41 %.
 #[test]
 fn exact_harmonic_agrees_with_the_full_transient_at_10_m_s() {
-    let s = setup(&["operating.v_inf=10"]);
+    let s = setup(&["operating.v_inf=10", "analysis.linearisation=exact"]);
     let h = harmonic(&s);
     let t = run(&s, Aero::Full).unwrap();
     let mean = t.tip[2].mean / h.tip[2].mean - 1.0;
@@ -333,7 +333,11 @@ fn exact_harmonic_agrees_with_the_full_transient_at_10_m_s() {
 /// tip θ_x +0.22 %; root F_z 2P −6.2 % and 2.5° (uncoupled: +134 %, −109°).
 #[test]
 fn periodic_coupling_against_the_full_transient_at_10_m_s() {
-    let s = setup(&["operating.v_inf=10", "analysis.periodic_coupling=true"]);
+    let s = setup(&[
+        "operating.v_inf=10",
+        "analysis.linearisation=exact",
+        "analysis.periodic_coupling=true",
+    ]);
     let h = harmonic(&s);
     let t = run(&s, Aero::Full).unwrap();
     println!("coupling sweeps {}", h.coupling_sweeps);

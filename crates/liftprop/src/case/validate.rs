@@ -632,17 +632,17 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         }
     };
     let linearisation = match a.linearisation.as_deref() {
-        None | Some("exact") => Linearisation::Exact,
-        Some("paper") => Linearisation::Paper,
+        Some("exact") => Linearisation::Exact,
+        None | Some("paper") => Linearisation::Paper,
         Some(other) => {
             c.problem(
                 "analysis.linearisation",
                 format!(
-                    "unknown linearisation `{other}`; expected \"exact\" (the full section \
-                     model, the default) or \"paper\" (the paper's approximations (13)-(42))"
+                    "unknown linearisation `{other}`; expected \"paper\" (the paper's \
+                     approximations (13)-(42), the default) or \"exact\" (the full section model)"
                 ),
             );
-            Linearisation::Exact
+            Linearisation::Paper
         }
     };
     let periodic_coupling = a.periodic_coupling.unwrap_or(false);

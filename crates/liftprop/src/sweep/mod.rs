@@ -372,7 +372,7 @@ fn structural(case: &Case) -> Case {
         sections: 0,
         steady_inflow: case::SteadyInflow::Uniform,
         inflow_model: crate::inflow::InflowModel::Drees,
-        linearisation: case::Linearisation::Exact,
+        linearisation: case::Linearisation::Paper,
         periodic_coupling: false,
     };
     c
@@ -721,6 +721,12 @@ impl PointError {
             None,
             None,
         )
+    }
+
+    /// The error of a failed pipeline stage, with the failing solver's
+    /// iterations and residual where it gives them.
+    pub fn from_pipeline(e: &PipelineError) -> PointError {
+        PointError::pipeline(e)
     }
 
     fn pipeline(e: &PipelineError) -> PointError {
