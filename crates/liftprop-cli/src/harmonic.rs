@@ -67,11 +67,17 @@ fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
     let induced = &r.inflow.induced;
     outln!(
         "harmonic response (paper §4.2–4.4) about the steady aeroelastic state, 1P..{n}P: \
-         Ω = {} rad/s ({:.1} rpm), μ = {:.4}, inflow model {} (k_x = {:.3}, k_y = {:.3}, \
-         wake skew X = {:.1}°)",
+         Ω = {} rad/s ({:.1} rpm), μ = {:.4}, linearisation {}{}, inflow model {} (k_x = {:.3}, \
+         k_y = {:.3}, wake skew X = {:.1}°)",
         r.omega,
         r.omega * 30.0 / std::f64::consts::PI,
         res.mu,
+        r.linearisation.name(),
+        if r.coupling_sweeps > 0 {
+            format!(" with periodic coupling ({} sweeps)", r.coupling_sweeps)
+        } else {
+            String::new()
+        },
         res.inflow_model.name(),
         induced.kx,
         induced.ky,

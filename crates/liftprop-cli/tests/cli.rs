@@ -240,7 +240,19 @@ fn tip_uz_1p(v: &serde_json::Value) -> f64 {
 #[test]
 fn harmonic_json_follows_the_interface() {
     let dir = tempfile::tempdir().unwrap();
-    let v = json(&liftprop(&["harmonic", "--json"], dir.path()));
+    let v = json(&liftprop(
+        // The paper's variant: the exact linearisation flags the example's
+        // first torsion mode as unstable (docs/harmonic.md), which the
+        // assertions on the damped modes below exclude.
+        &[
+            "harmonic",
+            "--json",
+            "--set",
+            "analysis.linearisation=paper",
+        ],
+        dir.path(),
+    ));
+    assert_eq!(v["linearisation"], "paper");
     let n = 5;
     assert_eq!(v["harmonics"], serde_json::json!([1, 2, 3, 4, 5]));
     let len = |x: &serde_json::Value, what: &str| {
@@ -335,9 +347,13 @@ fn harmonic_bad_input_exits_2() {
 #[test]
 fn harmonic_tables() {
     let dir = tempfile::tempdir().unwrap();
-    let o = liftprop(&["harmonic"], dir.path());
+    let o = liftprop(
+        &["harmonic", "--set", "analysis.linearisation=paper"],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let table = stdout(&o);
+    assert!(table.contains("linearisation paper"), "{table}");
     assert!(!table.contains("UNSTABLE"), "{table}");
     assert!(!stderr(&o).contains("UNSTABLE"), "{}", stderr(&o));
     for needle in [
@@ -459,10 +475,18 @@ fn transient_json_follows_the_interface() {
 fn compare_with_the_linear_aerodynamics_agrees() {
     let dir = tempfile::tempdir().unwrap();
     let v = json(&liftprop(
-        &["compare", "--json", "--aero", "linear"],
+        &[
+            "compare",
+            "--json",
+            "--aero",
+            "linear",
+            "--set",
+            "analysis.linearisation=paper",
+        ],
         dir.path(),
     ));
     assert_eq!(v["aero"], "linear");
+    assert_eq!(v["linearisation"], "paper");
     assert_periodic_shape(&v["harmonic"], 5, "compare.harmonic");
     assert_periodic_shape(&v["transient"], 5, "compare.transient");
     assert_eq!(v["transient"]["converged"], true);

@@ -359,6 +359,16 @@ pub fn harmonic_options(
     Ok(options)
 }
 
+/// The transient's load projection matching the case's harmonic variant:
+/// from the sections (exact) or linear between the nodes (paper), so that
+/// `compare` compares like with like.
+pub fn projection_of(case: &Case) -> crate::transient::LoadProjection {
+    match case.analysis.linearisation {
+        crate::case::Linearisation::Exact => crate::transient::LoadProjection::Sections,
+        crate::case::Linearisation::Paper => crate::transient::LoadProjection::Nodes,
+    }
+}
+
 /// The transient options of the case with the aerodynamics `aero` and
 /// `steps` time steps per revolution when given, checked; `flag` names the
 /// steps option in the message (`--steps` on the command line).
@@ -370,6 +380,7 @@ pub fn transient_options(
 ) -> Result<TransientOptions, AnalysisError> {
     let mut options = TransientOptions::from_case(case);
     options.aero = aero;
+    options.projection = projection_of(case);
     if let Some(n) = steps {
         let h = options.harmonics;
         if n < MIN_STEPS {
@@ -572,7 +583,11 @@ fn flap_shear_probe<'a>(
             ku += ue[b] * k[row][b];
             mu += ue[b] * m[row][b];
         }
-        let fe: Complex64 = (0..8).map(|c| p[c / 4][c % 4] * w[row][c]).sum();
+        // The exact linearisation's loads come projected from the sections.
+        let fe: Complex64 = match &r.projected {
+            Some(projected) => projected.pattern_loads(model, e, u, om)[row],
+            None => (0..8).map(|c| p[c / 4][c % 4] * w[row][c]).sum(),
+        };
         ck * ku + cm * mu - fe
     };
     (ns[e], shear)

@@ -207,7 +207,10 @@ pub fn run(
             model,
             &state,
             &modes,
-            TransientOptions::from_case(case),
+            TransientOptions {
+                projection: crate::analyses::projection_of(case),
+                ..TransientOptions::from_case(case)
+            },
         )?)
     } else {
         None

@@ -9,8 +9,8 @@ use super::document::Document;
 use super::error::{CaseError, Problem};
 use super::raw::{Column, RawAirfoil, RawCase};
 use super::{
-    Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, LineariseAbout,
-    Operating, Rotor, SteadyInflow, Structure,
+    Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, Linearisation,
+    LineariseAbout, Operating, Rotor, SteadyInflow, Structure,
 };
 use crate::inflow::InflowModel;
 
@@ -631,12 +631,36 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
             InflowModel::Drees
         }
     };
+    let linearisation = match a.linearisation.as_deref() {
+        Some("exact") => Linearisation::Exact,
+        None | Some("paper") => Linearisation::Paper,
+        Some(other) => {
+            c.problem(
+                "analysis.linearisation",
+                format!(
+                    "unknown linearisation `{other}`; expected \"paper\" (the paper's \
+                     approximations (13)-(42), the default) or \"exact\" (the full section model)"
+                ),
+            );
+            Linearisation::Paper
+        }
+    };
+    let periodic_coupling = a.periodic_coupling.unwrap_or(false);
+    if periodic_coupling && linearisation == Linearisation::Paper {
+        c.problem(
+            "analysis.periodic_coupling",
+            "true needs analysis.linearisation = \"exact\": the paper's linearisation has \
+             constant coefficients, nothing couples its harmonics",
+        );
+    }
     let analysis = Analysis {
         harmonics,
         azimuth_points,
         sections,
         steady_inflow,
         inflow_model,
+        linearisation,
+        periodic_coupling,
     };
 
     Case {

@@ -232,6 +232,11 @@ pub struct Compare {
     pub omega: f64,
     /// The transient's aerodynamics, `full` or `linear`.
     pub aero: &'static str,
+    /// The harmonic side's linearisation of the section model, `exact` or
+    /// `paper` (the transient projects its loads to match).
+    pub linearisation: &'static str,
+    /// Whether the harmonic side coupled its harmonics periodically.
+    pub periodic_coupling: bool,
     /// Harmonic orders 1..n.
     pub harmonics: Vec<usize>,
     /// What drives the response.
@@ -265,6 +270,8 @@ impl Compare {
             name: case.name.clone(),
             omega: h.omega,
             aero: aero_name(aero),
+            linearisation: h.linearisation.name(),
+            periodic_coupling: h.coupling_sweeps > 0,
             harmonics: hp.orders(),
             excitation: h.excitation.name(),
             harmonic: HarmonicSide {

@@ -97,6 +97,14 @@ pub struct Harmonic {
     pub mu: f64,
     /// The linear inflow model (29).
     pub inflow_model: &'static str,
+    /// The linearisation of the section model (`analysis.linearisation`):
+    /// `exact` or `paper`.
+    pub linearisation: &'static str,
+    /// Whether the harmonics were coupled through the periodic coefficients
+    /// (`analysis.periodic_coupling`).
+    pub periodic_coupling: bool,
+    /// Block Gauss–Seidel sweeps of the periodic coupling (0 without it).
+    pub coupling_sweeps: usize,
     /// The structural-model choices.
     pub structure: Structure,
     /// Inflow gradient k_x.
@@ -155,6 +163,9 @@ impl Harmonic {
             rpm: r.omega * 30.0 / std::f64::consts::PI,
             mu: res.mu,
             inflow_model: res.inflow_model.name(),
+            linearisation: r.linearisation.name(),
+            periodic_coupling: case.analysis.periodic_coupling,
+            coupling_sweeps: r.coupling_sweeps,
             structure: Structure::of(case),
             kx: induced.kx,
             ky: induced.ky,
