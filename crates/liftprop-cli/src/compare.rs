@@ -6,6 +6,7 @@
 use liftprop::case::Case;
 use liftprop::harmonic::{HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::Harmonics;
+use liftprop::stability::Stability;
 use liftprop::transient::TransientResponse;
 use serde_json::{Value, json};
 
@@ -186,6 +187,9 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
     let mut warnings = setup.warnings();
     let (hr, h_elapsed) = harmonic::solve(case, &setup, HarmonicOptions::from_case(case))?;
     warnings.extend(hr.warnings.iter().cloned());
+    let damped = liftprop::harmonic::aeroelastic_modes(&hr.system, &setup.modes, hr.omega)?;
+    let stability = Stability::of(&damped);
+    warnings.extend(stability.warnings(&damped));
     for w in &warnings {
         errln!("warning: {w}");
     }
@@ -196,6 +200,7 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
         h_elapsed,
         t: &tr,
         t_elapsed,
+        stability: &stability,
     };
     if as_json {
         let v = to_json(case, &res, &warnings);
@@ -213,6 +218,8 @@ pub struct Compared<'a> {
     pub h_elapsed: f64,
     pub t: &'a TransientResponse,
     pub t_elapsed: f64,
+    /// The stability of the harmonic method's linearised system.
+    pub stability: &'a Stability,
 }
 
 impl Compared<'_> {
@@ -244,7 +251,7 @@ pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
             deviation.insert(k, json!(r.phase));
         }
     }
-    json!({
+    let mut doc = json!({
         "name": case.name,
         "omega": c.h.omega,
         "aero": c.aero.name(),
@@ -255,7 +262,9 @@ pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
         "deviation": deviation,
         "time_ratio": c.time_ratio(),
         "warnings": warnings,
-    })
+    });
+    harmonic::stability_fields(&mut doc, c.stability);
+    doc
 }
 
 fn print_tables(case: &Case, c: &Compared) -> anyhow::Result<()> {
@@ -274,6 +283,7 @@ fn print_tables(case: &Case, c: &Compared) -> anyhow::Result<()> {
     if let Some(note) = c.h.excitation.note() {
         outln!("note: {note}");
     }
+    outln!("stability: {}", harmonic::stability_text(c.stability));
     outln!("deviation = 100 (transient − harmonic) / harmonic; phase Δ = transient − harmonic");
     outln!();
     let mut t = Table::new(

@@ -5,6 +5,7 @@ use liftprop::beam::{BeamModel, dof_index};
 use liftprop::case::Case;
 use liftprop::harmonic::{self, DampedMode, HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::{Excitation, Harmonics, InflowModel};
+use liftprop::stability::{Stability, Verdict};
 use liftprop::steady::SteadyElastic;
 use num_complex::Complex64;
 use serde_json::{Value, json};
@@ -48,6 +49,8 @@ pub struct Results {
     pub inflow_model: InflowModel,
     pub elapsed: f64,
     pub damped: Vec<DampedMode>,
+    /// The stability verdict of `damped`.
+    pub stability: Stability,
     /// Transfer function of the 1P load pattern: ω (rad/s) and |H(ω)| / |H(0)|.
     pub transfer: Transfer,
     pub warnings: Vec<String>,
@@ -111,14 +114,10 @@ pub fn compute_with(
 
     let mut warnings = setup.warnings();
     warnings.extend(r.warnings.iter().cloned());
-    for m in damped.iter().filter(|m| m.damping_ratio < 0.0) {
-        warnings.push(format!(
-            "UNSTABLE aeroelastic mode {} ({}, {:.2} Hz, {:.3} per rev, damping ratio {:.4}): \
-             the harmonic result is meaningless",
-            m.index, m.kind, m.frequency_hz, m.per_rev, m.damping_ratio
-        ));
-    }
+    let stability = Stability::of(&damped);
+    warnings.extend(stability.warnings(&damped));
     Ok(Results {
+        stability,
         mu: setup.state.aero.mu,
         inflow_model: options.inflow,
         r,
@@ -285,6 +284,7 @@ pub fn to_json(case: &Case, res: &Results) -> Value {
                 "damping_ratio": m.damping_ratio,
                 "kind": m.kind,
                 "unstable": m.damping_ratio < 0.0,
+                "stability": Verdict::of_damping_ratio(m.damping_ratio),
             })
         })
         .collect();
@@ -292,7 +292,7 @@ pub fn to_json(case: &Case, res: &Results) -> Value {
     let per_rev: Vec<f64> = tr.omegas.iter().map(|w| w / r.omega).collect();
     let e = &r.estimate;
     let induced = &r.inflow.induced;
-    json!({
+    let mut doc = json!({
         "name": case.name,
         "omega": r.omega,
         "rpm": r.omega * 30.0 / std::f64::consts::PI,
@@ -333,7 +333,42 @@ pub fn to_json(case: &Case, res: &Results) -> Value {
         },
         "warnings": res.warnings,
         "elapsed_s": res.elapsed,
-    })
+    });
+    stability_fields(&mut doc, &res.stability);
+    doc
+}
+
+/// Puts `stable`, `stability`, `least_damped_mode` and
+/// `marginal_damping_ratio` at the top of the JSON document `doc` (after
+/// `name`).
+pub fn stability_fields(doc: &mut Value, stability: &Stability) {
+    let (Value::Object(m), Ok(Value::Object(fields))) = (&*doc, serde_json::to_value(stability))
+    else {
+        return;
+    };
+    let mut out = serde_json::Map::with_capacity(m.len() + fields.len());
+    let mut fields = Some(fields);
+    for (k, v) in m {
+        out.insert(k.clone(), v.clone());
+        if k == "name" {
+            out.extend(fields.take().into_iter().flatten());
+        }
+    }
+    out.extend(fields.into_iter().flatten());
+    *doc = Value::Object(out);
+}
+
+/// "marginal (least-damped mode 5, torsion, ... damping ratio +0.0002; ...)".
+pub fn stability_text(s: &Stability) -> String {
+    let limit = liftprop::stability::MARGINAL_DAMPING_RATIO;
+    match &s.least_damped_mode {
+        None => format!("{} (no damped modes)", s.verdict),
+        Some(m) => format!(
+            "{} (least-damped mode {}, {}, {:.2} Hz, damping ratio {:+.4}; \
+             marginal below |ζ| = {limit})",
+            s.verdict, m.index, m.kind, m.frequency_hz, m.damping_ratio
+        ),
+    }
 }
 
 fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
@@ -467,14 +502,15 @@ fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
             format!("{:.3}", m.per_rev),
             format!("{:.4}", m.damping_ratio),
             m.kind.to_string(),
-            if m.damping_ratio < 0.0 {
-                "UNSTABLE".into()
-            } else {
-                String::new()
+            match Verdict::of_damping_ratio(m.damping_ratio) {
+                Verdict::Unstable => "UNSTABLE".into(),
+                Verdict::Marginal => "marginal".into(),
+                Verdict::Stable => String::new(),
             },
         ]);
     }
     out!("{}", t.render());
+    outln!("stability: {}", stability_text(&res.stability));
     outln!();
     outln!("harmonic solution in {:.3} s", res.elapsed);
     if !res.warnings.is_empty() {

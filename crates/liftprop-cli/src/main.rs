@@ -80,7 +80,12 @@ enum Command {
         #[command(flatten)]
         case: CaseArgs,
         /// Rotor speeds START:END:COUNT in rpm [default: 0 to 1.2 x the case's speed, 25 speeds].
-        #[arg(long, value_name = "A:B:N", value_parser = modes::RpmRange::parse)]
+        #[arg(
+            long,
+            value_name = "A:B:N",
+            value_parser = modes::RpmRange::parse,
+            allow_hyphen_values = true
+        )]
         rpm: Option<modes::RpmRange>,
         /// Number of tracked modes.
         #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(1..=200))]
@@ -187,6 +192,11 @@ struct CaseArgs {
     /// `--set blade.chord[3]=0.09` (repeatable; the value is read as TOML).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
+    /// Remove a case key, so that its default applies or an alternative can
+    /// be given, e.g. `--unset structure.damping_ratio --set structure.alpha=2`
+    /// (repeatable; applied before every --set).
+    #[arg(long = "unset", value_name = "KEY", value_parser = parse_unset)]
+    unsets: Vec<Override>,
     /// Print one JSON document on stdout instead of tables.
     #[arg(long)]
     json: bool,
@@ -218,15 +228,25 @@ fn parse_override(s: &str) -> Result<Override, String> {
     })
 }
 
+fn parse_unset(s: &str) -> Result<Override, String> {
+    Override::unset(s).map_err(|e| match e {
+        CaseError::Override { message, .. } => message,
+        other => other.to_string(),
+    })
+}
+
 impl CaseArgs {
+    /// The `--unset`s, then the `--set`s, in the order they apply.
+    fn all_overrides(&self) -> Vec<Override> {
+        self.unsets.iter().chain(&self.overrides).cloned().collect()
+    }
+
     /// The case and the name it is known by in messages.
     fn load(&self) -> Result<(Case, String), CaseError> {
+        let overrides = self.all_overrides();
         match &self.case {
-            Some(path) => Ok((
-                Case::load(path, &self.overrides)?,
-                path.display().to_string(),
-            )),
-            None => Ok((Case::example(&self.overrides)?, EXAMPLE_ORIGIN.to_string())),
+            Some(path) => Ok((Case::load(path, &overrides)?, path.display().to_string())),
+            None => Ok((Case::example(&overrides)?, EXAMPLE_ORIGIN.to_string())),
         }
     }
 }
@@ -319,7 +339,12 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             errln!("error: {e:#}");
-            if e.downcast_ref::<CaseError>().is_some() || e.downcast_ref::<BadInput>().is_some() {
+            // A polar file that cannot be read is bad input too.
+            if e.downcast_ref::<CaseError>().is_some()
+                || e.downcast_ref::<BadInput>().is_some()
+                || e.downcast_ref::<liftprop::airfoil::AirfoilError>()
+                    .is_some()
+            {
                 ExitCode::from(2)
             } else {
                 ExitCode::from(1)

@@ -81,11 +81,20 @@ impl RpmRange {
             return Err("expected START:END:COUNT in rpm, e.g. 0:2400:25".into());
         };
         let num = |t: &str, what: &str| {
-            t.trim()
+            let v = t
+                .trim()
                 .parse::<f64>()
                 .ok()
-                .filter(|v| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| format!("{what} `{t}` is not a number >= 0 (rpm)"))
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{what} `{t}` is not a number (rpm)"))?;
+            if v < 0.0 {
+                return Err(format!(
+                    "{what} {v} rpm is negative; rotor speeds are magnitudes here (a blade \
+                     turning the other way has the same natural frequencies), so give speeds \
+                     >= 0, e.g. 0:2000:25"
+                ));
+            }
+            Ok(v)
         };
         let start = num(a, "START")?;
         let end = num(b, "END")?;

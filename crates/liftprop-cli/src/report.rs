@@ -13,6 +13,7 @@ use anyhow::Context;
 use liftprop::case::Case;
 use liftprop::harmonic::HarmonicOptions;
 use liftprop::inflow::Harmonics;
+use liftprop::stability::Verdict;
 use liftprop::transient::TransientResponse;
 use serde_json::{Value, json};
 
@@ -86,7 +87,20 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         "run",
         "the dynamic response is excited at multiples of the rotor speed",
     )?;
-    let t_options = transient::options(case, AeroArg::Full, None)?;
+    let mut t_options = transient::options(case, AeroArg::Full, None)?;
+    // The output folder before the analysis, not after it.
+    if dir.exists() && !dir.is_dir() {
+        return Err(crate::BadInput(format!(
+            "-o {}: exists and is not a folder; expected a folder for the report (it is \
+             created if missing; files in an existing one are overwritten)",
+            dir.display()
+        ))
+        .into());
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    // A transient that does not settle is shown marked as such, with the
+    // reason, beside a harmonic result that may well be fine.
+    t_options.keep_not_periodic = true;
     let progress = Progress::new(5);
     progress.step("steady state and modes");
     let setup = Setup::new(case)?;
@@ -102,9 +116,13 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
     warnings.extend(diagram.warnings());
     if !t.converged {
         warnings.push(format!(
-            "transient: not periodic after {} revolutions (last change {:.2e}); its \
-             harmonics and the deviations are uncertain",
-            t.revolutions, t.change
+            "transient: not periodic after {} revolutions (last change {:.2e} of the scale of \
+             the tip motion, tolerance {:.0e}); its harmonics and the deviations from the \
+             harmonic result are not meaningful; {}",
+            t.revolutions,
+            t.change,
+            t_options.tolerance,
+            h.stability.not_periodic_reason(t.revolutions)
         ));
     }
     let run = Run {
@@ -199,8 +217,9 @@ fn summary(run: &Run, files: &[String]) -> Value {
         h_elapsed: run.h.elapsed,
         t: &run.t,
         t_elapsed: run.t_elapsed,
+        stability: &run.h.stability,
     };
-    json!({
+    let mut doc = json!({
         "name": case.name,
         "source": run.origin,
         "version": env!("CARGO_PKG_VERSION"),
@@ -229,7 +248,9 @@ fn summary(run: &Run, files: &[String]) -> Value {
         "compare": compare::to_json(case, &compared, &[]),
         "warnings": run.warnings,
         "files": files,
-    })
+    });
+    harmonic::stability_fields(&mut doc, &run.h.stability);
+    doc
 }
 
 fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> {
@@ -268,6 +289,10 @@ fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> 
             );
         }
     }
+    outln!(
+        "  stability  {}",
+        harmonic::stability_text(&run.h.stability)
+    );
     outln!(
         "report in {}: {} files; open {} (start with its warnings and key results)",
         dir.display(),
@@ -599,11 +624,6 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
     h.push_str("</section>\n");
 
     // Key results.
-    let least = run
-        .h
-        .damped
-        .iter()
-        .min_by(|x, y| x.damping_ratio.total_cmp(&y.damping_ratio));
     let closest = margins(run)
         .into_iter()
         // The lines that excitation reaches (as drawn in the Campbell diagram).
@@ -665,19 +685,27 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
             "-".into(),
         ]);
     }
-    if let Some(m) = least {
+    key.push(vec![
+        "stability (damped aeroelastic modes)".into(),
+        match run.h.stability.verdict {
+            Verdict::Stable => "stable".to_string(),
+            Verdict::Marginal => format!(
+                "MARGINAL: least-damped mode within 0.5 % of neutral (|ζ| < {})",
+                liftprop::stability::MARGINAL_DAMPING_RATIO
+            ),
+            Verdict::Unstable => "UNSTABLE: the harmonic result is meaningless".to_string(),
+        },
+        "-".into(),
+    ]);
+    if let Some(m) = &run.h.stability.least_damped_mode {
         key.push(vec![
             "least-damped aeroelastic mode".into(),
             format!(
-                "mode {} ({}), ζ = {}{}",
+                "mode {} ({}, {} Hz), ζ = {}",
                 m.index,
                 m.kind,
+                f(m.frequency_hz, 2),
                 f(m.damping_ratio, 4),
-                if m.damping_ratio < 0.0 {
-                    ", UNSTABLE"
-                } else {
-                    ""
-                }
             ),
             "-".into(),
         ]);
@@ -826,10 +854,10 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
                 f(m.damped_frequency_hz, 2),
                 f(m.per_rev, 3),
                 f(m.damping_ratio, 4),
-                if m.damping_ratio < 0.0 {
-                    "UNSTABLE".into()
-                } else {
-                    "stable".into()
+                match Verdict::of_damping_ratio(m.damping_ratio) {
+                    Verdict::Unstable => "UNSTABLE".into(),
+                    Verdict::Marginal => "marginal".into(),
+                    Verdict::Stable => "stable".into(),
                 },
             ]
         })

@@ -512,11 +512,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     };
     let (study, origin) = match &args.case.case {
         Some(path) => (
-            Study::load(path, &args.case.overrides, options),
+            Study::load(path, &args.case.all_overrides(), options),
             path.display().to_string(),
         ),
         None => (
-            Study::example(&args.case.overrides, options),
+            Study::example(&args.case.all_overrides(), options),
             liftprop::case::EXAMPLE_ORIGIN.to_string(),
         ),
     };
@@ -656,7 +656,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         "liftprop_version": env!("CARGO_PKG_VERSION"),
         "case": origin,
         "case_name": study.case().name,
-        "base_overrides": args.case.overrides.iter().map(|o| format!("{}={}", o.key, o.value())).collect::<Vec<_>>(),
+        "base_overrides": args.case.all_overrides().iter().map(|o| o.to_string()).collect::<Vec<_>>(),
         "analysis": options.analysis.name(),
         "chain": options.chain,
         "modes": options.modes,

@@ -4,7 +4,9 @@
 
 use clap::ValueEnum;
 use liftprop::case::Case;
-use liftprop::transient::{self, Aero, TransientOptions, TransientResponse};
+use liftprop::harmonic::{self, HarmonicOptions};
+use liftprop::stability::Stability;
+use liftprop::transient::{self, Aero, TransientError, TransientOptions, TransientResponse};
 use serde_json::{Value, json};
 
 use crate::BadInput;
@@ -75,22 +77,41 @@ pub fn options(
 }
 
 /// The transient response about the steady state of `setup`, and the
-/// seconds the time marching took.
+/// seconds the time marching took. A run that does not become periodic is
+/// an error that says why, from the damped aeroelastic modes (a marginal or
+/// unstable mode, or none).
 pub fn solve(
     case: &Case,
     setup: &Setup,
     options: TransientOptions,
 ) -> anyhow::Result<(TransientResponse, f64)> {
     let t = std::time::Instant::now();
-    let r = transient::solve(
+    match transient::solve(
         case,
         &setup.airfoils,
         &setup.model,
         &setup.state,
         &setup.modes,
         options,
-    )?;
-    Ok((r, t.elapsed().as_secs_f64()))
+    ) {
+        Ok(r) => Ok((r, t.elapsed().as_secs_f64())),
+        Err(e @ TransientError::NotPeriodic { revolutions, .. }) => {
+            let why = match stability(case, setup) {
+                Ok(s) => s.not_periodic_reason(revolutions),
+                Err(x) => format!("the damped aeroelastic modes could not be computed: {x:#}"),
+            };
+            Err(anyhow::anyhow!("{e}; {why}"))
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// The stability of the harmonic method's linearised system about the
+/// steady state of `setup` (its damped aeroelastic modes).
+pub fn stability(case: &Case, setup: &Setup) -> anyhow::Result<Stability> {
+    let (r, _) = crate::harmonic::solve(case, setup, HarmonicOptions::from_case(case))?;
+    let damped = harmonic::aeroelastic_modes(&r.system, &setup.modes, case.operating.omega)?;
+    Ok(Stability::of(&damped))
 }
 
 /// The tip, r75 and root signals of a transient response.

@@ -24,6 +24,7 @@ pub mod interp;
 pub mod loads;
 pub mod modal;
 pub mod pipeline;
+pub mod stability;
 pub mod steady;
 pub mod sweep;
 pub mod transient;

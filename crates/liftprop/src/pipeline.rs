@@ -14,6 +14,7 @@ use crate::beam::BeamModel;
 use crate::case::Case;
 use crate::harmonic::{self, DampedMode, HarmonicError, HarmonicOptions, HarmonicResponse};
 use crate::modal::{self, ModalError, Mode};
+use crate::stability::Stability;
 use crate::steady::{self, ElasticError, ElasticOptions, ElasticStart, SteadyElastic};
 use crate::transient::{self, TransientError, TransientOptions, TransientResponse};
 
@@ -101,8 +102,8 @@ pub struct DesignPoint {
     /// The transient reference ([`Analysis::Compare`]).
     pub transient: Option<TransientResponse>,
     /// Everything the user should know, as `liftprop harmonic` prints it:
-    /// the steady state's warnings, the harmonic response's, and one per
-    /// unstable aeroelastic mode.
+    /// the steady state's warnings, the harmonic response's, and those of
+    /// its stability ([`Stability::warnings`]).
     pub warnings: Vec<String>,
 }
 
@@ -115,12 +116,18 @@ impl DesignPoint {
         }
     }
 
-    /// Whether every damped aeroelastic mode has non-negative damping;
-    /// `None` without a harmonic response.
+    /// Whether the damped aeroelastic modes are stable with a margin
+    /// ([`Stability::stable`]: every damping ratio at least
+    /// [`crate::stability::MARGINAL_DAMPING_RATIO`]); `None` without a
+    /// harmonic response.
     pub fn stable(&self) -> Option<bool> {
-        self.harmonic
-            .as_ref()
-            .map(|_| self.damped.iter().all(|m| m.damping_ratio >= 0.0))
+        self.stability().map(|s| s.stable)
+    }
+
+    /// The stability verdict of the damped aeroelastic modes; `None`
+    /// without a harmonic response.
+    pub fn stability(&self) -> Option<Stability> {
+        self.harmonic.as_ref().map(|_| Stability::of(&self.damped))
     }
 
     /// The damped aeroelastic mode with the smallest damping ratio.
@@ -146,15 +153,6 @@ pub enum PipelineError {
     /// The transient reference.
     #[error(transparent)]
     Transient(#[from] TransientError),
-}
-
-/// The warning `liftprop harmonic` gives for an unstable damped mode.
-pub fn unstable_warning(m: &DampedMode) -> String {
-    format!(
-        "UNSTABLE aeroelastic mode {} ({}, {:.2} Hz, {:.3} per rev, damping ratio {:.4}): \
-         the harmonic result is meaningless",
-        m.index, m.kind, m.frequency_hz, m.per_rev, m.damping_ratio
-    )
 }
 
 /// Analyses one design point: the case with its polars (`airfoils`, as
@@ -190,12 +188,7 @@ pub fn run(
         let r = harmonic::solve(case, airfoils, model, &state, &modes, options)?;
         let damped = harmonic::aeroelastic_modes(&r.system, &modes, case.operating.omega)?;
         warnings.extend(r.warnings.iter().cloned());
-        warnings.extend(
-            damped
-                .iter()
-                .filter(|m| m.damping_ratio < 0.0)
-                .map(unstable_warning),
-        );
+        warnings.extend(Stability::of(&damped).warnings(&damped));
         (Some(r), damped)
     } else {
         (None, Vec::new())

@@ -290,6 +290,79 @@ fn bemt_inflow(
     Ok((out, most))
 }
 
+/// Advancing-tip Mach number above which the section speeds count as
+/// transonic: the drag rise of thin sections starts near M = 0.7–0.8 and the
+/// quasi-steady, incompressible model of the paper loses its basis as the
+/// flow turns locally supersonic.
+pub const TRANSONIC_TIP_MACH: f64 = 0.9;
+
+/// How far (in Mach number) the advancing tip may exceed the highest Mach
+/// number of the polar tables before it is said: the polars' Prandtl–Glauert
+/// scaling of c_lα alone changes by about 10 % over 0.1 near M = 0.6.
+pub const POLAR_MACH_MARGIN: f64 = 0.1;
+
+/// Warnings about the operating point that the results do not show by
+/// themselves: transonic or supersonic section speeds, the polars' Mach
+/// range exceeded at the advancing tip, the vortex-ring state in descent,
+/// and airfoil polars whose lift is not physical.
+fn operating_warnings(case: &Case, airfoils: &[AirfoilModel], thrust: f64) -> Vec<String> {
+    let op = &case.operating;
+    let rot = &case.rotor;
+    let mut out = Vec::new();
+    if op.rho == 0.0 {
+        return out;
+    }
+    let advancing = (op.omega * rot.radius + op.v_inf * op.alpha_h.cos()) / op.speed_of_sound;
+    if advancing > TRANSONIC_TIP_MACH {
+        out.push(format!(
+            "advancing-tip Mach number {advancing:.3} exceeds {TRANSONIC_TIP_MACH}: {} section \
+             speeds, where the quasi-steady aerodynamics and the polars' interpolation in Mach \
+             do not hold (shocks, drag rise); loads there are not reliable",
+            if advancing >= 1.0 {
+                "supersonic"
+            } else {
+                "transonic"
+            }
+        ));
+    }
+    let top_mach = airfoils
+        .iter()
+        .filter_map(|a| match a {
+            AirfoilModel::Tables(set) => Some(set.ranges().1.1),
+            AirfoilModel::Thin { .. } => None,
+        })
+        .fold(f64::NAN, f64::min);
+    if top_mach.is_finite() && advancing > top_mach + POLAR_MACH_MARGIN {
+        out.push(format!(
+            "the advancing tip reaches Mach {advancing:.3}, beyond the polar tables (up to Mach \
+             {top_mach}) by {:.2}: the coefficients of the highest-Mach table are used there, \
+             without the compressibility the tables leave out",
+            advancing - top_mach
+        ));
+    }
+    // Vortex-ring state: axial descent V_d = −v∞ sin α_H between 0 and
+    // 2 v_h (v_h = √(T / 2ρA), the hover induced velocity of this thrust),
+    // where the wake is not a slipstream and momentum theory, and with it
+    // the inflow (28), has no solution of the assumed form (Johnson,
+    // *Helicopter Theory*, 1980, §4.1.2 and figure 4-4).
+    let descent = -op.v_inf * op.alpha_h.sin();
+    if descent > 0.0 && thrust > 0.0 {
+        let v_h = (thrust / (2.0 * op.rho * std::f64::consts::PI * rot.radius * rot.radius)).sqrt();
+        if descent < 2.0 * v_h {
+            out.push(format!(
+                "descent through the disk at {descent:.2} m/s = {:.2} v_h (v_h = √(T/2ρA) = \
+                 {v_h:.2} m/s): vortex-ring or turbulent-wake state (0 < V_d < 2 v_h), where the \
+                 momentum theory behind the inflow (28) does not hold; thrust, power, the \
+                 efficiency and the loads are not reliable",
+                descent / v_h
+            ));
+        }
+    }
+    let names: Vec<&str> = case.airfoils.iter().map(|a| a.name.as_str()).collect();
+    out.extend(crate::airfoil::plausibility(airfoils, &names));
+    out
+}
+
 /// The steady solution of the rigid blade (no elastic deformation).
 pub fn rigid(case: &Case, airfoils: &[AirfoilModel]) -> Result<SteadyAero, SteadyError> {
     solve(case, sections_of(case), airfoils, None, true)
@@ -518,7 +591,7 @@ fn solve_inflow(
     } else {
         (0.0, 0.0)
     };
-    let mut warnings = Vec::new();
+    let mut warnings = case.warnings();
     if op.rho == 0.0 {
         warnings.push("rho = 0: in vacuo, no aerodynamic loads".to_string());
     }
@@ -581,10 +654,14 @@ fn solve_inflow(
             ));
         }
     }
+    warnings.extend(operating_warnings(case, airfoils, ev.thrust));
     let figure_of_merit = (op.v_inf == 0.0 && ct > 0.0 && cp > 0.0)
         .then(|| ct.powf(1.5) / (std::f64::consts::SQRT_2 * cp));
-    let propulsive_efficiency = (mu.abs() < 1e-12 && op.v_inf > 0.0 && power > 0.0)
-        .then(|| ev.thrust * op.v_inf * op.alpha_h.sin() / power);
+    // Axial climb only: in descent T v∞ sin α_H / P is negative and no
+    // efficiency (the rotor then takes energy from the flow it brakes).
+    let propulsive_efficiency =
+        (mu.abs() < 1e-12 && op.v_inf > 0.0 && op.alpha_h.sin() > 0.0 && power > 0.0)
+            .then(|| ev.thrust * op.v_inf * op.alpha_h.sin() / power);
     Ok(SteadyAero {
         thrust: ev.thrust,
         torque: ev.torque,

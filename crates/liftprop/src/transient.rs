@@ -95,6 +95,11 @@ pub struct TransientOptions {
     /// the steady state as the response instead of marching in time (the
     /// default; the marching would only confirm it, to round-off).
     pub steady_shortcut: bool,
+    /// When the run reaches `max_revolutions` without becoming periodic,
+    /// return its last revolution with `converged = false` instead of
+    /// [`TransientError::NotPeriodic`] (a report shows it marked as not
+    /// periodic, with the reason; off by default).
+    pub keep_not_periodic: bool,
 }
 
 impl TransientOptions {
@@ -110,6 +115,7 @@ impl TransientOptions {
             aero: Aero::Full,
             harmonics: case.analysis.harmonics,
             steady_shortcut: true,
+            keep_not_periodic: false,
         }
     }
 }
@@ -166,7 +172,9 @@ pub struct TransientResponse {
     /// Revolutions run.
     pub revolutions: usize,
     /// Whether the periodicity test passed (always true for a periodic run;
-    /// for a run of fixed length, whether the last change met the tolerance).
+    /// for a run of fixed length, or one with
+    /// [`TransientOptions::keep_not_periodic`], whether the last change met
+    /// the tolerance).
     pub converged: bool,
     /// Last revolution-to-revolution change of the tip flap deflection,
     /// relative to the scale of its motion (see [`SCALE_FLOOR`]); 0 without
@@ -515,7 +523,8 @@ pub fn solve(
         let done = if options.fixed {
             rev == max_revs
         } else {
-            rev >= options.min_revolutions.max(2) && change <= options.tolerance
+            (rev >= options.min_revolutions.max(2) && change <= options.tolerance)
+                || (options.keep_not_periodic && rev == max_revs)
         };
         if done {
             // Fourier analysis of the last revolution: sample j ends the step

@@ -255,3 +255,94 @@ proptest! {
         }
     }
 }
+
+/// A shipped XFOIL polar (NACA 4412, Re 4e5, M 0.25) to mutate.
+fn shipped_polar() -> &'static str {
+    liftprop::airfoil::builtin::polar_files("naca4412")
+        .unwrap()
+        .iter()
+        .find(|f| f.name == "naca4412_re4.0e5_m0.25.pol")
+        .unwrap()
+        .text
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, .. ProptestConfig::default() })]
+
+    /// The polar parser (the stable equivalent of the `polar` fuzz target):
+    /// a shipped file cut at a random byte, with random bytes overwritten
+    /// and random text appended, gives a table or a `PolarFileError`; a
+    /// table gives a polar or an `AirfoilError`; a polar gives finite
+    /// coefficients at every angle.
+    #[test]
+    fn polar_parser_never_panics(
+        cut in 0usize..6000,
+        edits in proptest::collection::vec((any::<usize>(), any::<u8>()), 0..6),
+        tail in ".{0,80}",
+    ) {
+        let mut bytes = shipped_polar().as_bytes().to_vec();
+        bytes.truncate(cut);
+        for (at, b) in &edits {
+            if !bytes.is_empty() {
+                let i = at % bytes.len();
+                bytes[i] = *b;
+            }
+        }
+        bytes.extend_from_slice(tail.as_bytes());
+        let text = String::from_utf8_lossy(&bytes);
+        if let Ok(table) = liftprop::airfoil::xfoil::parse(&text, "fuzz.pol") {
+            if let Ok(polar) = liftprop::airfoil::Polar::new(table, "fuzz.pol") {
+                for deg in [-180.0f64, -60.0, -3.0, 0.0, 4.0, 30.0, 120.0] {
+                    let c = polar.eval(deg.to_radians());
+                    prop_assert!(c.cl.is_finite() && c.cd.is_finite() && c.cm.is_finite(), "{deg}: {c:?}");
+                }
+                let model = liftprop::airfoil::AirfoilModel::Tables(
+                    liftprop::airfoil::PolarSet::new(vec![polar]).unwrap(),
+                );
+                let _ = liftprop::airfoil::plausibility(&[model], &["fuzz"]);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 120, .. ProptestConfig::default() })]
+
+    /// Random `--set` (and `--unset`) overrides of the example, then the
+    /// steady aeroelastic solution and the modes about it (the stable
+    /// equivalent of the `set_solve` fuzz target): a result or an error,
+    /// never a panic.
+    #[test]
+    fn set_then_solve_never_panics(
+        sets in proptest::collection::vec((0..KEYS.len(), 0..WEIRD.len(), any::<bool>()), 1..4),
+    ) {
+        let mut overrides = vec![
+            Override::parse("structure.elements=8").unwrap(),
+            Override::parse("analysis.sections=8").unwrap(),
+        ];
+        for (k, w, unset) in &sets {
+            let o = if *unset {
+                Override::unset(KEYS[*k])
+            } else {
+                Override::parse(&format!("{}={}", KEYS[*k], WEIRD[*w]))
+            };
+            overrides.extend(o.ok());
+        }
+        if let Ok(case) = Case::example(&overrides) {
+            if case.structure.elements > 40 {
+                return Ok(());
+            }
+            if let Ok(airfoils) = liftprop::airfoil::load(&case) {
+                let model = liftprop::beam::BeamModel::from_case(&case);
+                if let Ok(state) = liftprop::steady::elastic(
+                    &case,
+                    &airfoils,
+                    &model,
+                    liftprop::steady::ElasticOptions::default(),
+                ) {
+                    let _ = liftprop::modal::natural_modes_about(&model, state.structure.clone(), 6);
+                }
+            }
+        }
+    }
+}

@@ -47,7 +47,17 @@ fn single(overrides: &[Override]) -> Single {
     )
     .unwrap();
     let damped = harmonic::aeroelastic_modes(&r.system, &modes, case.operating.omega).unwrap();
-    let unstable = damped.iter().filter(|m| m.damping_ratio < 0.0).count();
+    // The stability warnings, counted by hand from the rule of
+    // liftprop::stability: one per mode with ζ <= -0.005, else one when the
+    // least-damped mode is within |ζ| < 0.005.
+    let least = damped
+        .iter()
+        .map(|m| m.damping_ratio)
+        .fold(f64::INFINITY, f64::min);
+    let unstable = match damped.iter().filter(|m| m.damping_ratio <= -0.005).count() {
+        0 if least.abs() < 0.005 => 1,
+        n => n,
+    };
     Single {
         thrust: state.aero.thrust,
         tip_u_z: state.tip_deflection[2],
@@ -124,7 +134,7 @@ fn every_point_matches_a_single_run() {
         close(h.magnification_1p, s.magnification, tol, "magnification");
         close(h.min_damping_ratio, s.min_damping, tol, "least damping");
         assert_eq!(r.warnings, Some(s.warnings as u64));
-        assert_eq!(h.stable, s.min_damping >= 0.0);
+        assert_eq!(h.stable, s.min_damping >= 0.005);
     }
 }
 

@@ -168,7 +168,8 @@ impl Polar {
         }
         if lo >= 0.0 || hi <= 0.0 {
             return Err(bad(format!(
-                "the α range [{:.1}°, {:.1}°] must include 0°",
+                "the table's angles of attack run from {:.1}° to {:.1}°; expected angles on \
+                 both sides of 0° (XFOIL sweeps up from 0°, then down: is the file truncated?)",
                 lo.to_degrees(),
                 hi.to_degrees()
             )));
@@ -291,6 +292,11 @@ impl PolarSet {
             machs,
             log_re,
         })
+    }
+
+    /// Every polar of the set.
+    pub fn polars(&self) -> impl Iterator<Item = &Polar> {
+        self.groups.iter().flat_map(|(_, g)| g.iter())
     }
 
     /// The tabulated Reynolds-number and Mach ranges.
@@ -456,6 +462,93 @@ impl AirfoilModel {
     }
 }
 
+/// Largest |c_l| a polar may show without a warning. Single-element
+/// airfoils reach c_l,max ≈ 1.2–2.2 (Abbott & von Doenhoff, *Theory of Wing
+/// Sections*, 1959, appendix IV); multi-element high-lift sections about 3
+/// (Smith, "High-lift aerodynamics", J. Aircraft 12(6), 1975). Beyond that a
+/// table is not physical (a wrong column, a unit error).
+pub const CL_PLAUSIBLE: f64 = 3.0;
+
+/// Largest lift-curve slope a polar may show without a warning, as a
+/// multiple of the thin-airfoil slope 2π/√(1 − M²) (thick sections reach
+/// about 1.1 times it; 1.5 leaves room for the noise of XFOIL tables).
+pub const CL_ALPHA_PLAUSIBLE: f64 = 1.5;
+
+/// Warnings for airfoil models whose lift is not physical: |c_l| beyond
+/// [`CL_PLAUSIBLE`], or a lift-curve slope (secant from −2° to +4°) beyond
+/// [`CL_ALPHA_PLAUSIBLE`] × 2π/√(1 − M²) or not positive. `names` are the
+/// airfoils' names, in the same order as `airfoils`.
+pub fn plausibility(airfoils: &[AirfoilModel], names: &[&str]) -> Vec<String> {
+    let mut out = Vec::new();
+    let thin = |m: f64| 2.0 * PI / (1.0 - (m * m).min(0.99)).sqrt();
+    for (a, name) in airfoils.iter().zip(names) {
+        match a {
+            AirfoilModel::Thin { cl_alpha, .. } => {
+                if *cl_alpha > CL_ALPHA_PLAUSIBLE * thin(0.0) {
+                    out.push(format!(
+                        "airfoil {name}: cl_alpha = {cl_alpha} 1/rad is more than \
+                         {CL_ALPHA_PLAUSIBLE} × 2π: not the lift of an airfoil"
+                    ));
+                }
+            }
+            AirfoilModel::Tables(set) => {
+                for p in set.polars() {
+                    let t = &p.table;
+                    let at = format!(
+                        "airfoil {name}, polar at Re = {:.3e}, M = {}",
+                        t.reynolds, t.mach
+                    );
+                    if let Some((k, cl)) =
+                        t.cl.iter()
+                            .enumerate()
+                            .max_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
+                            .filter(|(_, cl)| cl.abs() > CL_PLAUSIBLE)
+                    {
+                        out.push(format!(
+                            "{at}: c_l = {cl} at α = {:.2}° is beyond what an airfoil reaches \
+                             (|c_l| <= {CL_PLAUSIBLE} even with high-lift devices); check the \
+                             file's columns (alpha CL CD CDp CM)",
+                            t.alpha[k].to_degrees()
+                        ));
+                    }
+                    let (a0, a1) = ((-2.0f64).to_radians(), 4.0f64.to_radians());
+                    if t.alpha.first().is_some_and(|&x| x <= a0)
+                        && t.alpha.last().is_some_and(|&x| x >= a1)
+                    {
+                        let slope = (p.eval(a1).cl - p.eval(a0).cl) / (a1 - a0);
+                        let limit = CL_ALPHA_PLAUSIBLE * thin(t.mach);
+                        if !(slope > 0.0 && slope <= limit) {
+                            out.push(format!(
+                                "{at}: lift-curve slope {slope:.2} 1/rad between α = −2° and +4° \
+                                 is not that of an airfoil (expected 0 to {limit:.2} 1/rad, \
+                                 {CL_ALPHA_PLAUSIBLE} × 2π/√(1 − M²))"
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The text of a polar file; a file that is not UTF-8 text (a binary file,
+/// a file in another encoding) is an error at the line of its first bad byte.
+fn text_of(bytes: Vec<u8>, origin: &str) -> Result<String, AirfoilError> {
+    String::from_utf8(bytes).map_err(|e| {
+        let good = e.utf8_error().valid_up_to();
+        let line = 1 + e.as_bytes()[..good].iter().filter(|&&b| b == b'\n').count();
+        AirfoilError::File(xfoil::PolarFileError {
+            origin: origin.to_string(),
+            line: Some(line),
+            message: format!(
+                "not a text file (byte {good} is not UTF-8 text): expected an XFOIL polar save \
+                 file (the text XFOIL writes with PACC)"
+            ),
+        })
+    })
+}
+
 /// Loads the airfoils of a case (reading polar files from disk or the shipped
 /// sets), in the order of [`Case::airfoils`].
 pub fn load(case: &Case) -> Result<Vec<AirfoilModel>, AirfoilError> {
@@ -489,10 +582,11 @@ pub fn load(case: &Case) -> Result<Vec<AirfoilModel>, AirfoilError> {
                     .iter()
                     .map(|p| {
                         let origin = p.display().to_string();
-                        let text = std::fs::read_to_string(p).map_err(|e| AirfoilError::Io {
+                        let bytes = std::fs::read(p).map_err(|e| AirfoilError::Io {
                             path: origin.clone(),
                             message: e.to_string(),
                         })?;
+                        let text = text_of(bytes, &origin)?;
                         Polar::new(xfoil::parse(&text, &origin)?, &origin)
                     })
                     .collect::<Result<Vec<_>, _>>()?;

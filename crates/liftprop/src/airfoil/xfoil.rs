@@ -93,17 +93,32 @@ pub fn parse(text: &str, origin: &str) -> Result<PolarTable, PolarFileError> {
         rows.push((alpha.to_radians(), cl, cd, cm));
     }
     let (Some(mach), Some(reynolds)) = (mach, reynolds) else {
+        if text.trim().is_empty() {
+            return Err(err(
+                Some(1),
+                "the file is empty: expected an XFOIL polar save file".into(),
+            ));
+        }
         return Err(err(
-            None,
+            Some(1),
             "no `Mach = ... Re = ...` header line: not an XFOIL polar save file".into(),
         ));
     };
+    if !in_table {
+        return Err(err(
+            Some(text.lines().count().max(1)),
+            "the file ends before the table (no `------` rule under the column names): the \
+             file may be truncated"
+                .into(),
+        ));
+    }
     if rows.len() < 2 {
         return Err(err(
-            None,
+            Some(text.lines().count().max(1)),
             format!(
-                "the table has {} rows; at least 2 angles are needed",
-                rows.len()
+                "the table ends with {} row{}; at least 2 angles of attack are needed",
+                rows.len(),
+                if rows.len() == 1 { "" } else { "s" }
             ),
         ));
     }

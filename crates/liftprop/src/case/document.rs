@@ -55,13 +55,27 @@ impl fmt::Display for Format {
 
 /// One `--set KEY=VALUE` override: a dotted key path into the case document
 /// (array elements as `blade.chord[3]`) and a value parsed as a TOML value
-/// (a bare word that is not valid TOML is taken as a string).
+/// (a bare word that is not valid TOML is taken as a string); or one
+/// `--unset KEY` ([`Override::unset`]), which removes the key.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Override {
     /// The key path as written, e.g. `operating.v_inf`.
     pub key: String,
     path: Vec<Segment>,
     value: Value,
+    /// Remove the key instead of setting it.
+    unset: bool,
+}
+
+impl fmt::Display for Override {
+    /// `KEY=VALUE`, or `--unset KEY`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.unset {
+            write!(f, "--unset {}", self.key)
+        } else {
+            write!(f, "{}={}", self.key, self.value)
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -105,7 +119,49 @@ impl Override {
             key: key.to_string(),
             path,
             value,
+            unset: false,
         })
+    }
+
+    /// The removal of `key` (a dotted key path, as in [`Override::parse`],
+    /// of a table key: `structure.damping_ratio`, `blade.ga_flap`), so that
+    /// its default applies or an alternative can be given. Removing a key
+    /// the case does not have is an error when applied.
+    ///
+    /// ```
+    /// use liftprop::case::{Case, Damping, Override};
+    /// let o = [
+    ///     Override::unset("structure.damping_ratio").unwrap(),
+    ///     Override::parse("structure.alpha=2.0").unwrap(),
+    /// ];
+    /// let c = Case::example(&o).unwrap();
+    /// assert!(matches!(c.structure.damping, Damping::Rayleigh { alpha, .. } if alpha == 2.0));
+    /// ```
+    pub fn unset(key: &str) -> Result<Override, CaseError> {
+        let key = key.trim();
+        let bad = |message: &str| CaseError::Override {
+            arg: format!("--unset {key}"),
+            message: message.to_string(),
+        };
+        let path = parse_path(key)
+            .ok_or_else(|| bad("expected a dotted key path such as `structure.damping_ratio`"))?;
+        if matches!(path.last(), Some(Segment::Index(_))) {
+            return Err(bad(
+                "an array entry cannot be removed (the station tables need one entry per \
+                 station); set the whole array instead",
+            ));
+        }
+        Ok(Override {
+            key: key.to_string(),
+            path,
+            value: Value::Boolean(false),
+            unset: true,
+        })
+    }
+
+    /// Whether this removes its key ([`Override::unset`]).
+    pub fn is_unset(&self) -> bool {
+        self.unset
     }
 
     /// An override of `key` (a dotted key path, as in [`Override::parse`])
@@ -126,10 +182,11 @@ impl Override {
             key: key.to_string(),
             path,
             value,
+            unset: false,
         })
     }
 
-    /// The value the key is set to.
+    /// The value the key is set to (meaningless for [`Override::unset`]).
     pub fn value(&self) -> &Value {
         &self.value
     }
@@ -194,7 +251,7 @@ impl Document {
             })?,
             Format::Yaml => serde_saphyr::from_str::<Value>(text).map_err(|e| {
                 let line = e.location().map(|l| l.line() as usize);
-                syntax(line, first_line(&e.to_string()))
+                syntax(line, yaml_message(&first_line(&e.to_string())))
             })?,
         };
         let table = match value {
@@ -226,6 +283,12 @@ impl Document {
     /// a case that gives omega; two overrides that contradict each other
     /// still fail validation.
     pub fn apply(&mut self, o: &Override) -> Result<(), CaseError> {
+        if o.unset {
+            return remove_path(&mut self.table, &o.path).map_err(|message| CaseError::Override {
+                arg: format!("--unset {}", o.key),
+                message,
+            });
+        }
         set_path(&mut self.table, &o.path, &o.value).map_err(|message| CaseError::Override {
             arg: format!("{}={}", o.key, o.value),
             message,
@@ -356,12 +419,88 @@ fn set_path(table: &mut Table, path: &[Segment], value: &Value) -> Result<(), St
     Ok(())
 }
 
+/// Removes the key at the end of `path` (a path of table keys, with array
+/// indices on the way).
+fn remove_path(table: &mut Table, path: &[Segment]) -> Result<(), String> {
+    let Some((Segment::Key(last), parents)) = path.split_last() else {
+        return Err("expected a key path ending in a key".into());
+    };
+    let mut node: &mut Table = table;
+    for (i, seg) in parents.iter().enumerate() {
+        let walked = path_prefix(&path[..=i]);
+        let next = match seg {
+            Segment::Key(k) => node.get_mut(k),
+            Segment::Index(_) => None,
+        };
+        node = match next {
+            Some(Value::Table(t)) => t,
+            Some(_) => {
+                return Err(format!(
+                    "`{walked}` is not a table, so it has no key `{last}`"
+                ));
+            }
+            None => {
+                return Err(format!(
+                    "the case has no `{walked}`, so there is nothing to remove"
+                ));
+            }
+        };
+    }
+    match node.remove(last) {
+        Some(_) => Ok(()),
+        None => Err(format!(
+            "the case has no key `{}`, so there is nothing to remove",
+            path_prefix(path)
+        )),
+    }
+}
+
 fn line_of(text: &str, byte: usize) -> usize {
     text.as_bytes()[..byte.min(text.len())]
         .iter()
         .filter(|&&b| b == b'\n')
         .count()
         + 1
+}
+
+/// The YAML parser's message in the words of a case file: without its own
+/// "line L column C" (the line is reported beside it) and without advice
+/// meant for programmers (parser options and functions).
+fn yaml_message(m: &str) -> String {
+    let mut m = m.trim_start_matches("error: ").to_string();
+    if let Some(rest) = m.strip_prefix("line ") {
+        if let Some((_, tail)) = rest.split_once(": ") {
+            m = tail.to_string();
+        }
+    }
+    if let Some(rest) = m.strip_prefix("duplicate mapping key: ") {
+        let key = rest.split(',').next().unwrap_or(rest).trim();
+        return format!("the key `{key}` is given twice in the same table; give every key once");
+    }
+    if m.starts_with("multiple YAML documents detected") {
+        return "more than one YAML document (a `---` line starts a second one); a case file \
+                holds exactly one"
+            .into();
+    }
+    if m.starts_with("budget breached") {
+        return "the document expands to too many values (anchors and aliases nested into \
+                each other?); a case file needs only plain values"
+            .into();
+    }
+    m
+}
+
+/// Removes the key of the dotted path `key` from `table` (for a path into
+/// an array, the whole array): what the typing of the document does to go
+/// on past a value of the wrong type. Returns whether something was removed.
+pub(crate) fn remove_key(table: &mut Table, key: &str) -> bool {
+    let Some(mut path) = parse_path(key) else {
+        return false;
+    };
+    if let Some(i) = path.iter().position(|s| matches!(s, Segment::Index(_))) {
+        path.truncate(i);
+    }
+    !path.is_empty() && remove_path(table, &path).is_ok()
 }
 
 fn first_line(s: &str) -> String {

@@ -298,6 +298,41 @@ impl Case {
         )
     }
 
+    /// What the case leaves to a rule the user should know about: blade
+    /// tables that do not reach the hub radius or the tip, beyond which the
+    /// properties are held at the nearest station's values ([`Blade`]).
+    /// `check` prints them, and the steady state carries them into every
+    /// analysis's warnings.
+    pub fn warnings(&self) -> Vec<String> {
+        let (r, b) = (&self.rotor, &self.blade);
+        let span = r.radius - r.hub_radius;
+        let tol = 1e-9 * r.radius;
+        let mut out = Vec::new();
+        if let (Some(&first), Some(&last)) = (b.r.first(), b.r.last()) {
+            if r.radius - last > tol {
+                out.push(format!(
+                    "blade.r ends at {last} m, {:.4} m ({:.1} % of the blade) inside rotor.radius \
+                     = {} m: from there to the tip every blade property is held at the last \
+                     station's value (give a station at the tip to say what the tip is)",
+                    r.radius - last,
+                    100.0 * (r.radius - last) / span,
+                    r.radius
+                ));
+            }
+            if first - r.hub_radius > tol {
+                out.push(format!(
+                    "blade.r starts at {first} m, {:.4} m ({:.1} % of the blade) outside \
+                     rotor.hub_radius = {} m: from the root to there every blade property is \
+                     held at the first station's value",
+                    first - r.hub_radius,
+                    100.0 * (first - r.hub_radius) / span,
+                    r.hub_radius
+                ));
+            }
+        }
+        out
+    }
+
     /// Derived quantities: advance ratios, tip Mach numbers, solidity, mass, mesh.
     pub fn derived(&self) -> Derived {
         Derived::of(self)

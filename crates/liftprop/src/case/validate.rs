@@ -14,6 +14,9 @@ use super::{
 };
 use crate::inflow::InflowModel;
 
+/// Largest tip radius accepted, m.
+pub const MAX_RADIUS: f64 = 100.0;
+
 /// What a number must satisfy, with the words used to say so.
 #[derive(Clone, Copy)]
 enum Rule {
@@ -31,17 +34,30 @@ impl Rule {
         } else {
             format!(" {unit}")
         };
+        let v_text = number(v);
         if !v.is_finite() {
-            return Err(format!("expected a finite number{u}, got {v}"));
+            return Err(format!("expected a finite number{u}, got {v_text}"));
         }
         match self {
-            Rule::Positive if v <= 0.0 => Err(format!("expected a value > 0{u}, got {v}")),
-            Rule::NonNegative if v < 0.0 => Err(format!("expected a value >= 0{u}, got {v}")),
-            Rule::Within(a, b) if !(a..=b).contains(&v) => {
-                Err(format!("expected a value within [{a}, {b}]{u}, got {v}"))
-            }
+            Rule::Positive if v <= 0.0 => Err(format!("expected a value > 0{u}, got {v_text}")),
+            Rule::NonNegative if v < 0.0 => Err(format!("expected a value >= 0{u}, got {v_text}")),
+            Rule::Within(a, b) if !(a..=b).contains(&v) => Err(format!(
+                "expected a value within [{}, {}]{u}, got {v_text}",
+                number(a),
+                number(b)
+            )),
             _ => Ok(()),
         }
+    }
+}
+
+/// A number as a user reads it: plain for ordinary sizes, with an exponent
+/// for very large or small ones (`1e308`, not 309 digits).
+fn number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -52,7 +68,16 @@ fn friendly(message: &str) -> String {
     let mut m = first
         .replace("expected f64", "expected a number")
         .replace("expected i64", "expected an integer")
-        .replace("expected a string", "expected a string (in quotes)");
+        .replace("expected u64", "expected an integer")
+        .replace("expected usize", "expected an integer")
+        .replace("expected a string", "expected a string (in quotes)")
+        .replace("expected a sequence", "expected an array [...]")
+        .replace("expected a map", "expected a table");
+    // The names of the library's own types mean nothing to a user.
+    if let Some(i) = m.find("expected struct Raw") {
+        m = format!("{}expected a table (a [section] of keys)", &m[..i]);
+    }
+
     if let Some(rest) = first.strip_prefix("unknown field `") {
         if let Some((bad, known)) = rest.split_once("`, expected one of ") {
             let known: Vec<&str> = known.split(", ").map(|k| k.trim_matches('`')).collect();
@@ -189,17 +214,47 @@ impl Checker {
 }
 
 pub(crate) fn case_from_document(doc: &Document, base_dir: &Path) -> Result<Case, CaseError> {
-    let raw: RawCase = serde_path_to_error::deserialize(toml::Value::Table(doc.table().clone()))
-        .map_err(|e| {
-            let path = e.path().to_string();
-            let key = if path == "." { String::new() } else { path };
-            doc.located(vec![Problem::new(
-                key,
-                friendly(&e.into_inner().to_string()),
-            )])
-        })?;
+    // Values of the wrong type, all of them: each one found is removed from
+    // a copy of the tree and the typing tried again, so that a file with
+    // three wrong values gets three problems in one message.
+    let mut table = doc.table().clone();
+    let mut wrong: Vec<Problem> = Vec::new();
+    let raw: Option<RawCase> = loop {
+        match serde_path_to_error::deserialize(toml::Value::Table(table.clone())) {
+            Ok(raw) => break Some(raw),
+            Err(e) => {
+                let path = e.path().to_string();
+                let key = if path == "." { String::new() } else { path };
+                let removed = wrong.len() < 100 && super::document::remove_key(&mut table, &key);
+                wrong.push(Problem::new(key, friendly(&e.into_inner().to_string())));
+                if !removed {
+                    break None;
+                }
+            }
+        }
+    };
     let mut c = Checker::default();
+    let Some(raw) = raw else {
+        return Err(doc.located(wrong));
+    };
     let case = check(&mut c, raw, base_dir);
+    if !wrong.is_empty() {
+        // The other problems, but not those of the removed values (which
+        // would be "missing").
+        let bare = |k: &str| k.split('[').next().unwrap_or(k).to_string();
+        let removed: Vec<String> = wrong.iter().map(|p| bare(&p.key)).collect();
+        let own = |k: &str| {
+            let k = bare(k);
+            removed.iter().any(|r| {
+                k == *r || k.starts_with(&format!("{r}.")) || r.starts_with(&format!("{k}."))
+            })
+        };
+        wrong.extend(c.problems.into_iter().filter(|p| !own(&p.key)));
+        return Err(doc.located(wrong));
+    }
+    if c.problems.is_empty() {
+        overflow(&mut c, &case);
+    }
     if c.problems.is_empty() {
         Ok(case)
     } else {
@@ -225,17 +280,36 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
             "the number of blades, an integer >= 1",
         )
         .map_or(2, |b| c.integer(b, "rotor.blades", 1, 64));
+    let before = c.problems.len();
     let radius = c
         .required(r.radius, "rotor.radius", "the tip radius R in m, > 0")
         .map_or(1.0, |v| c.number(v, "rotor.radius", Rule::Positive, "m"));
+    if radius.is_finite() && radius > MAX_RADIUS {
+        c.problem(
+            "rotor.radius",
+            format!(
+                "expected a tip radius of at most {MAX_RADIUS} m (propellers and rotors; the \
+                 tip speed, disk area and loads of larger ones overflow or are not physical), \
+                 got {}",
+                number(radius)
+            ),
+        );
+    }
+    // Checks against R only with a valid R: a wrong radius is reported once,
+    // not again by every station and offset measured against it.
+    let radius_ok = c.problems.len() == before;
     let hub_radius = c.optional(
         r.hub_radius,
         0.0,
         "rotor.hub_radius",
-        Rule::Within(0.0, radius),
+        if radius_ok {
+            Rule::Within(0.0, radius)
+        } else {
+            Rule::NonNegative
+        },
         "m, from 0 to below rotor.radius",
     );
-    if hub_radius == radius {
+    if radius_ok && hub_radius == radius {
         c.problem(
             "rotor.hub_radius",
             format!("must be below rotor.radius = {radius} m, got {hub_radius}"),
@@ -301,7 +375,7 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
                 let key = format!("blade.r[{i}]");
                 if let Err(m) = Rule::Finite.check(x, "m") {
                     c.problem(key, m);
-                } else if x < hub_radius - 1e-12 || x > radius + 1e-12 {
+                } else if radius_ok && (x < hub_radius - 1e-12 || x > radius + 1e-12) {
                     c.problem(
                         key,
                         format!(
@@ -349,7 +423,11 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         "semichords from mid-chord, within the chord",
         Some(-0.5),
     );
-    let span = Rule::Within(-radius.abs(), radius.abs());
+    let span = if radius_ok {
+        Rule::Within(-radius, radius)
+    } else {
+        Rule::Finite
+    };
     let sweep = c.column(b.sweep.as_ref(), "blade.sweep", n, span, "m", Some(0.0));
     let prebend = c.column(b.prebend.as_ref(), "blade.prebend", n, span, "m", Some(0.0));
     let pos = Rule::Positive;
@@ -400,14 +478,34 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         Some(0.0),
     );
     for (i, (&e, &ch)) in cg_offset.iter().zip(&chord).enumerate() {
+        let key = match b.cg_offset {
+            Some(Column::Many(_)) => format!("blade.cg_offset[{i}]"),
+            _ => "blade.cg_offset".to_string(),
+        };
         if e.is_finite() && ch > 0.0 && e.abs() > ch {
-            let key = match b.cg_offset {
-                Some(Column::Many(_)) => format!("blade.cg_offset[{i}]"),
-                _ => "blade.cg_offset".to_string(),
-            };
             c.problem(
                 key,
                 format!("|cg_offset| = {} m exceeds the chord {ch} m", e.abs()),
+            );
+            break;
+        }
+        // polar_inertia is about the shear centre, so it holds the offset
+        // mass's own m e²: the inertia about the c.g., polar_inertia − m e²,
+        // must be positive, or the section's (and the element's) mass
+        // matrix is not positive definite.
+        let (m, ip) = (mass[i], polar_inertia[i]);
+        if e.is_finite() && m > 0.0 && ip > 0.0 && m * e * e >= ip {
+            c.problem(
+                key,
+                format!(
+                    "a centre of mass {e} m from the shear centre needs blade.polar_inertia \
+                     (about the shear centre, which includes mass·cg_offset²) above \
+                     mass·cg_offset² = {:.4e} kg m at station {i} (r = {} m), got {ip:.4e} kg m; \
+                     expected |cg_offset| < √(polar_inertia/mass) = {:.4} m there",
+                    m * e * e,
+                    r_st[i],
+                    (ip / m).sqrt()
+                ),
             );
             break;
         }
@@ -647,6 +745,75 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         operating,
         structure,
         analysis,
+    }
+}
+
+/// Values each within its range can still multiply beyond the range of
+/// floating-point numbers (a rotor speed and radius whose tip speed, or a
+/// mass whose centrifugal force, is infinite): the quantities `check`
+/// derives must be finite, or the analyses would compute with infinities.
+fn overflow(c: &mut Checker, case: &Case) {
+    let d = case.derived();
+    let quantities = [
+        (
+            "tip speed Ω R",
+            d.tip_speed,
+            "operating.omega",
+            "operating.omega, rotor.radius",
+        ),
+        (
+            "advancing-tip Mach number",
+            d.advancing_tip_mach,
+            "operating.speed_of_sound",
+            "operating.omega, rotor.radius, operating.v_inf, operating.speed_of_sound",
+        ),
+        (
+            "disk area π R²",
+            d.disk_area,
+            "rotor.radius",
+            "rotor.radius",
+        ),
+        (
+            "blade area ∫c dr",
+            d.blade_area,
+            "blade.chord",
+            "blade.chord, blade.r",
+        ),
+        (
+            "solidity",
+            d.solidity,
+            "blade.chord",
+            "rotor.blades, blade.chord, rotor.radius",
+        ),
+        (
+            "blade mass ∫m dr",
+            d.blade_mass,
+            "blade.mass",
+            "blade.mass, blade.r",
+        ),
+        (
+            "root centrifugal force Ω² ∫m r dr",
+            d.root_centrifugal_force,
+            "operating.omega",
+            "operating.omega, blade.mass, blade.r",
+        ),
+        (
+            "Reynolds number at 0.75 R",
+            d.reynolds_75,
+            "operating.omega",
+            "operating.omega, rotor.radius, blade.chord, operating.kinematic_viscosity",
+        ),
+    ];
+    for (what, v, key, inputs) in quantities {
+        if !v.is_finite() {
+            c.problem(
+                key,
+                format!(
+                    "the {what} of this case is {v} (it follows from {inputs}): expected values \
+                     whose products are finite numbers"
+                ),
+            );
+        }
     }
 }
 

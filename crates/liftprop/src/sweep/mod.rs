@@ -40,6 +40,7 @@ use crate::case::{self, Case, CaseError, Damping, Document, Format, Override};
 use crate::inflow::Harmonics;
 use crate::modal::{Mode, ModeKind};
 use crate::pipeline::{self, Analysis, DesignPoint, PipelineError, WarmStart};
+use crate::stability::Verdict;
 use crate::steady::{ElasticError, SteadyError};
 use crate::transient::TransientError;
 
@@ -955,8 +956,12 @@ pub struct HarmonicMetrics {
     pub def75_1p: f64,
     /// 1P dynamic magnification H(Ω)₇₅ of u_z at 75 % radius.
     pub magnification_1p: f64,
-    /// No damped aeroelastic mode has negative damping.
+    /// Every damped aeroelastic mode has a damping ratio of at least
+    /// [`crate::stability::MARGINAL_DAMPING_RATIO`] (the verdict `stable`).
     pub stable: bool,
+    /// The stability verdict: `stable`, `marginal` (the least-damped mode
+    /// within 0.5 % of neutral) or `unstable`.
+    pub stability: Verdict,
     /// The smallest damping ratio of the damped aeroelastic modes.
     pub min_damping_ratio: f64,
     /// Frequency of that least-damped mode, Hz.
@@ -1128,6 +1133,7 @@ impl Record {
                 def75_1p: first(&r.def75),
                 magnification_1p: r.magnification_1p,
                 stable: p.stable().unwrap_or(true),
+                stability: p.stability().map_or(Verdict::Stable, |s| s.verdict),
                 min_damping_ratio: least.map_or(f64::NAN, |m| m.damping_ratio),
                 least_damped_hz: least.map_or(f64::NAN, |m| m.frequency_hz),
                 least_damped_kind: least.map_or(ModeKind::Flap, |m| m.kind),
@@ -1240,6 +1246,7 @@ impl Record {
                     def75_1p: 0.0,
                     magnification_1p: 0.0,
                     stable: true,
+                    stability: Verdict::Stable,
                     min_damping_ratio: 0.0,
                     least_damped_hz: 0.0,
                     least_damped_kind: ModeKind::Flap,
