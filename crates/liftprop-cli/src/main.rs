@@ -344,6 +344,10 @@ fn main() -> ExitCode {
                 || e.downcast_ref::<BadInput>().is_some()
                 || e.downcast_ref::<liftprop::airfoil::AirfoilError>()
                     .is_some()
+                || matches!(
+                    e.downcast_ref::<liftprop::analyses::AnalysisError>(),
+                    Some(liftprop::analyses::AnalysisError::Airfoil(_))
+                )
             {
                 ExitCode::from(2)
             } else {
