@@ -46,6 +46,7 @@ fn print_tables(case: &Case, aero: AeroArg, c: &CompareRun) -> anyhow::Result<()
     if let Some(note) = c.h.excitation.note() {
         outln!("note: {note}");
     }
+    outln!("stability: {}", harmonic::stability_text(&c.stability));
     outln!("deviation = 100 (transient − harmonic) / harmonic; phase Δ = transient − harmonic");
     outln!();
     let mut t = Table::new(

@@ -4,6 +4,7 @@
 use liftprop::analyses::{self, AnalysisError};
 use liftprop::case::Case;
 use liftprop::harmonic::{HarmonicOptions, HarmonicResponse};
+use liftprop::stability::{Stability, Verdict};
 
 use crate::BadInput;
 use crate::periodic::{self, Periodic, Setup, phase_cell};
@@ -59,6 +60,19 @@ pub fn run(case: &Case, harmonics: Option<usize>, as_json: bool) -> anyhow::Resu
         print_tables(case, &res)?;
     }
     Ok(())
+}
+
+/// "marginal (least-damped mode 4, torsion, ... damping ratio +0.0001; ...)".
+pub fn stability_text(s: &Stability) -> String {
+    let limit = liftprop::stability::MARGINAL_DAMPING_RATIO;
+    match &s.least_damped_mode {
+        None => format!("{} (no damped modes)", s.verdict),
+        Some(m) => format!(
+            "{} (least-damped mode {}, {}, {:.2} Hz, damping ratio {:+.4}; \
+             marginal below |ζ| = {limit})",
+            s.verdict, m.index, m.kind, m.frequency_hz, m.damping_ratio
+        ),
+    }
 }
 
 fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
@@ -216,14 +230,15 @@ fn print_tables(case: &Case, res: &Results) -> anyhow::Result<()> {
             format!("{:.3}", m.per_rev),
             format!("{:.4}", m.damping_ratio),
             m.kind.to_string(),
-            if m.damping_ratio < 0.0 {
-                "UNSTABLE".into()
-            } else {
-                String::new()
+            match Verdict::of_damping_ratio(m.damping_ratio) {
+                Verdict::Unstable => "UNSTABLE".into(),
+                Verdict::Marginal => "marginal".into(),
+                Verdict::Stable => String::new(),
             },
         ]);
     }
     out!("{}", t.render());
+    outln!("stability: {}", stability_text(&res.stability));
     outln!();
     outln!("harmonic solution in {:.3} s", res.elapsed);
     if !res.warnings.is_empty() {

@@ -15,6 +15,7 @@ use liftprop::harmonic::HarmonicOptions;
 use liftprop::inflow::Harmonics;
 use liftprop::schema::run::{Crossing, Margin, RunParts};
 use liftprop::schema::{self, Summary};
+use liftprop::stability::Verdict;
 use liftprop::transient::TransientResponse;
 
 use crate::harmonic::{self, Results};
@@ -87,7 +88,10 @@ fn compute<'a>(case: &'a Case, origin: &'a str, progress: &Progress) -> anyhow::
         "run",
         "the dynamic response is excited at multiples of the rotor speed",
     )?;
-    let t_options = transient::options(case, AeroArg::Full, None)?;
+    let mut t_options = transient::options(case, AeroArg::Full, None)?;
+    // A transient that does not settle is shown marked as such, with the
+    // reason, beside a harmonic result that may well be fine.
+    t_options.keep_not_periodic = true;
     progress.step("steady state and modes");
     let setup = Setup::new(case)?;
     progress.step("Campbell diagram");
@@ -102,9 +106,13 @@ fn compute<'a>(case: &'a Case, origin: &'a str, progress: &Progress) -> anyhow::
     warnings.extend(diagram.warnings());
     if !t.converged {
         warnings.push(format!(
-            "transient: not periodic after {} revolutions (last change {:.2e}); its \
-             harmonics and the deviations are uncertain",
-            t.revolutions, t.change
+            "transient: not periodic after {} revolutions (last change {:.2e} of the scale of \
+             the tip motion, tolerance {:.0e}); its harmonics and the deviations from the \
+             harmonic result are not meaningful; {}",
+            t.revolutions,
+            t.change,
+            t_options.tolerance,
+            h.stability.not_periodic_reason(t.revolutions)
         ));
     }
     let run = Run {
@@ -120,6 +128,20 @@ fn compute<'a>(case: &'a Case, origin: &'a str, progress: &Progress) -> anyhow::
     Ok(run)
 }
 
+/// The output folder checked (and created) before the analysis, not after it.
+fn prepare_folder(dir: &Path) -> anyhow::Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(crate::BadInput(format!(
+            "-o {}: exists and is not a folder; expected a folder for the report (it is \
+             created if missing; files in an existing one are overwritten)",
+            dir.display()
+        ))
+        .into());
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    Ok(())
+}
+
 /// The whole analysis of `case` (read from `origin`) into the report folder
 /// `dir`, as `liftprop run` writes it but without printing anything:
 /// returns the document of `summary.json`.
@@ -129,12 +151,14 @@ pub fn write_folder(case: &Case, origin: &str, dir: &Path, png: bool) -> anyhow:
         "report",
         "the dynamic response is excited at multiples of the rotor speed",
     )?;
+    prepare_folder(dir)?;
     let run = compute(case, origin, &Progress(None))?;
     let files = write(&run, dir, png)?;
     Ok(summary(&run, &files))
 }
 
 pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> anyhow::Result<()> {
+    prepare_folder(dir)?;
     let progress = Progress::new(5);
     let run = compute(case, origin, &progress)?;
     let files = write(&run, dir, png)?;
@@ -260,6 +284,10 @@ fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> 
             );
         }
     }
+    outln!(
+        "  stability  {}",
+        harmonic::stability_text(&run.h.stability)
+    );
     outln!(
         "report in {}: {} files; open {} (start with its warnings and key results)",
         dir.display(),
@@ -591,11 +619,6 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
     h.push_str("</section>\n");
 
     // Key results.
-    let least = run
-        .h
-        .damped
-        .iter()
-        .min_by(|x, y| x.damping_ratio.total_cmp(&y.damping_ratio));
     let closest = margins(run)
         .into_iter()
         // The lines that excitation reaches (as drawn in the Campbell diagram).
@@ -649,19 +672,27 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
             "-".into(),
         ]);
     }
-    if let Some(m) = least {
+    key.push(vec![
+        "stability (damped aeroelastic modes)".into(),
+        match run.h.stability.verdict {
+            Verdict::Stable => "stable".to_string(),
+            Verdict::Marginal => format!(
+                "MARGINAL: least-damped mode within 0.5 % of neutral (|ζ| < {})",
+                liftprop::stability::MARGINAL_DAMPING_RATIO
+            ),
+            Verdict::Unstable => "UNSTABLE: the harmonic result is meaningless".to_string(),
+        },
+        "-".into(),
+    ]);
+    if let Some(m) = &run.h.stability.least_damped_mode {
         key.push(vec![
             "least-damped aeroelastic mode".into(),
             format!(
-                "mode {} ({}), ζ = {}{}",
+                "mode {} ({}, {} Hz), ζ = {}",
                 m.index,
                 m.kind,
+                f(m.frequency_hz, 2),
                 f(m.damping_ratio, 4),
-                if m.damping_ratio < 0.0 {
-                    ", UNSTABLE"
-                } else {
-                    ""
-                }
             ),
             "-".into(),
         ]);
@@ -810,10 +841,10 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
                 f(m.damped_frequency_hz, 2),
                 f(m.per_rev, 3),
                 f(m.damping_ratio, 4),
-                if m.damping_ratio < 0.0 {
-                    "UNSTABLE".into()
-                } else {
-                    "stable".into()
+                match Verdict::of_damping_ratio(m.damping_ratio) {
+                    Verdict::Unstable => "UNSTABLE".into(),
+                    Verdict::Marginal => "marginal".into(),
+                    Verdict::Stable => "stable".into(),
                 },
             ]
         })

@@ -16,6 +16,7 @@ use crate::harmonic::{self, DampedMode, HarmonicError, HarmonicOptions, Harmonic
 use crate::inflow::{Excitation, InflowModel};
 use crate::modal::{self, Campbell, EigenMethod, ModalAnalysis, ModalError, Mode};
 use crate::pipeline::PipelineError;
+use crate::stability::Stability;
 use crate::steady::{self, ElasticError, ElasticOptions, SteadyAero, SteadyElastic};
 use crate::transient::{self, Aero, TransientError, TransientOptions, TransientResponse};
 
@@ -57,6 +58,15 @@ pub enum AnalysisError {
     /// The transient reference.
     #[error(transparent)]
     Transient(#[from] TransientError),
+    /// The transient did not become periodic, with the reason the damped
+    /// aeroelastic modes give ([`Stability::not_periodic_reason`]).
+    #[error("{source}; {reason}")]
+    NotPeriodic {
+        /// The transient's error ([`TransientError::NotPeriodic`]).
+        source: TransientError,
+        /// Why, from the damped modes.
+        reason: String,
+    },
 }
 
 impl From<steady::SteadyError> for AnalysisError {
@@ -81,7 +91,9 @@ impl AnalysisError {
             AnalysisError::Steady(e) => PipelineError::Steady(e.clone()),
             AnalysisError::Modes(e) => PipelineError::Modes(e.clone()),
             AnalysisError::Harmonic(e) => PipelineError::Harmonic(e.clone()),
-            AnalysisError::Transient(e) => PipelineError::Transient(e.clone()),
+            AnalysisError::Transient(e) | AnalysisError::NotPeriodic { source: e, .. } => {
+                PipelineError::Transient(e.clone())
+            }
         };
         Some(crate::sweep::PointError::from_pipeline(&pipeline))
     }
@@ -414,10 +426,12 @@ pub struct HarmonicRun {
     pub elapsed: f64,
     /// The damped aeroelastic modes of the same system.
     pub damped: Vec<DampedMode>,
+    /// The stability verdict of `damped`.
+    pub stability: Stability,
     /// Transfer functions of the 1P load pattern.
     pub transfer: Transfer,
-    /// The steady state's, the modes' and the response's warnings, and one
-    /// per unstable aeroelastic mode.
+    /// The steady state's, the modes' and the response's warnings, and
+    /// those of the stability ([`Stability::warnings`]).
     pub warnings: Vec<String>,
 }
 
@@ -493,10 +507,10 @@ pub fn harmonic_with(
 
     let mut warnings = setup.warnings();
     warnings.extend(r.warnings.iter().cloned());
-    for m in damped.iter().filter(|m| m.damping_ratio < 0.0) {
-        warnings.push(crate::pipeline::unstable_warning(m));
-    }
+    let stability = Stability::of(&damped);
+    warnings.extend(stability.warnings(&damped));
     Ok(HarmonicRun {
+        stability,
         mu: setup.state.aero.mu,
         inflow_model: options.inflow,
         r,
@@ -594,22 +608,41 @@ fn flap_shear_probe<'a>(
 }
 
 /// The transient response about the steady state of `setup`, and the
-/// seconds the time marching took.
+/// seconds the time marching took. A run that does not become periodic is
+/// [`AnalysisError::NotPeriodic`], with the reason the damped aeroelastic
+/// modes give (a marginal or unstable mode, or none).
 pub fn transient_solve(
     case: &Case,
     setup: &Setup,
     options: TransientOptions,
 ) -> Result<(TransientResponse, f64), AnalysisError> {
     let t = std::time::Instant::now();
-    let r = transient::solve(
+    match transient::solve(
         case,
         &setup.airfoils,
         &setup.model,
         &setup.state,
         &setup.modes,
         options,
-    )?;
-    Ok((r, t.elapsed().as_secs_f64()))
+    ) {
+        Ok(r) => Ok((r, t.elapsed().as_secs_f64())),
+        Err(e @ TransientError::NotPeriodic { revolutions, .. }) => {
+            let reason = match stability(case, setup) {
+                Ok(s) => s.not_periodic_reason(revolutions),
+                Err(x) => format!("the damped aeroelastic modes could not be computed: {x}"),
+            };
+            Err(AnalysisError::NotPeriodic { source: e, reason })
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// The stability of the harmonic method's linearised system about the
+/// steady state of `setup` (its damped aeroelastic modes).
+pub fn stability(case: &Case, setup: &Setup) -> Result<Stability, AnalysisError> {
+    let (r, _) = harmonic_solve(case, setup, HarmonicOptions::from_case(case))?;
+    let damped = harmonic::aeroelastic_modes(&r.system, &setup.modes, case.operating.omega)?;
+    Ok(Stability::of(&damped))
 }
 
 /// The transient analysis of a case (`liftprop transient`).
@@ -658,7 +691,10 @@ pub struct CompareRun {
     pub t: TransientResponse,
     /// Seconds it took.
     pub t_elapsed: f64,
-    /// The steady state's, the modes' and the harmonic response's warnings.
+    /// The stability of the harmonic method's linearised system.
+    pub stability: Stability,
+    /// The steady state's, the modes' and the harmonic response's warnings,
+    /// and those of the stability.
     pub warnings: Vec<String>,
 }
 
@@ -682,6 +718,9 @@ pub fn compare_with(
     let mut warnings = setup.warnings();
     let (h, h_elapsed) = harmonic_solve(case, setup, HarmonicOptions::from_case(case))?;
     warnings.extend(h.warnings.iter().cloned());
+    let damped = harmonic::aeroelastic_modes(&h.system, &setup.modes, case.operating.omega)?;
+    let stability = Stability::of(&damped);
+    warnings.extend(stability.warnings(&damped));
     warn(&warnings);
     let (t, t_elapsed) = transient_solve(case, setup, t_options)?;
     Ok(CompareRun {
@@ -690,6 +729,7 @@ pub fn compare_with(
         h_elapsed,
         t,
         t_elapsed,
+        stability,
         warnings,
     })
 }

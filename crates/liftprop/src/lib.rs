@@ -27,6 +27,7 @@ pub mod loads;
 pub mod modal;
 pub mod pipeline;
 pub mod schema;
+pub mod stability;
 pub mod steady;
 pub mod sweep;
 pub mod transient;

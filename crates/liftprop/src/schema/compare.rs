@@ -9,6 +9,7 @@ use super::{Periodic, PeriodicFields, aero_name};
 use crate::case::Case;
 use crate::harmonic::HarmonicResponse;
 use crate::inflow::Harmonics;
+use crate::stability::Stability;
 use crate::transient::{Aero, TransientResponse};
 
 /// Which signal of a periodic response.
@@ -228,6 +229,10 @@ impl Serialize for Deviation {
 pub struct Compare {
     /// Case name.
     pub name: String,
+    /// The stability of the harmonic method's linearised system: `stable`,
+    /// `stability`, `least_damped_mode`, `marginal_damping_ratio`.
+    #[serde(flatten)]
+    pub stability: Stability,
     /// Rotor speed Ω, rad/s.
     pub omega: f64,
     /// The transient's aerodynamics, `full` or `linear`.
@@ -255,12 +260,15 @@ pub struct Compare {
 
 impl Compare {
     /// The comparison of the harmonic response `h` (computed in `h_elapsed`
-    /// seconds) and the transient `t` (in `t_elapsed` s, with `aero`).
+    /// seconds, with the stability `stability` of its system) and the
+    /// transient `t` (in `t_elapsed` s, with `aero`).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         case: &Case,
         aero: Aero,
         h: &HarmonicResponse,
         h_elapsed: f64,
+        stability: &Stability,
         t: &TransientResponse,
         t_elapsed: f64,
         warnings: &[String],
@@ -268,6 +276,7 @@ impl Compare {
         let (hp, tp) = (Periodic::harmonic(h), Periodic::transient(t));
         Compare {
             name: case.name.clone(),
+            stability: stability.clone(),
             omega: h.omega,
             aero: aero_name(aero),
             linearisation: h.linearisation.name(),
@@ -299,6 +308,7 @@ impl Compare {
             c.aero,
             &c.h,
             c.h_elapsed,
+            &c.stability,
             &c.t,
             c.t_elapsed,
             &c.warnings,

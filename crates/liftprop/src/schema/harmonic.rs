@@ -1,6 +1,7 @@
 //! The document of the harmonic response (`liftprop harmonic --json`,
 //! `harmonic` of `summary.json`).
 
+use crate::stability::{Stability, Verdict};
 use serde::Serialize;
 
 use super::{Dofs, LoadSignal, RootLoads, Signal, Structure, Xyz};
@@ -65,8 +66,10 @@ pub struct DampedModeDoc {
     pub damping_ratio: f64,
     /// Kind of the dominating structural mode.
     pub kind: ModeKind,
-    /// ζ < 0.
+    /// ζ < 0 (the sign in this discretisation).
     pub unstable: bool,
+    /// The verdict of this mode with the margin of [`crate::stability`].
+    pub stability: Verdict,
 }
 
 /// The transfer functions of the 1P load pattern.
@@ -89,6 +92,10 @@ pub struct TransferDoc {
 pub struct Harmonic {
     /// Case name.
     pub name: String,
+    /// The stability verdict of the damped aeroelastic modes: `stable`,
+    /// `stability`, `least_damped_mode`, `marginal_damping_ratio`.
+    #[serde(flatten)]
+    pub stability: Stability,
     /// Rotor speed Ω, rad/s.
     pub omega: f64,
     /// Rotor speed, rpm.
@@ -159,6 +166,7 @@ impl Harmonic {
         let induced = &r.inflow.induced;
         Harmonic {
             name: case.name.clone(),
+            stability: res.stability.clone(),
             omega: r.omega,
             rpm: r.omega * 30.0 / std::f64::consts::PI,
             mu: res.mu,
@@ -212,6 +220,7 @@ impl Harmonic {
                     damping_ratio: m.damping_ratio,
                     kind: m.kind,
                     unstable: m.damping_ratio < 0.0,
+                    stability: Verdict::of_damping_ratio(m.damping_ratio),
                 })
                 .collect(),
             transfer: TransferDoc {

@@ -8,6 +8,7 @@ use super::{CampbellDoc, Compare, Harmonic, ModesDoc, Steady, Transient};
 use crate::analyses::{Diagram, HarmonicRun, Setup};
 use crate::case::Case;
 use crate::modal::{Mode, ModeKind};
+use crate::stability::Stability;
 use crate::transient::{Aero, TransientResponse};
 
 /// The margin of a natural mode to the nearest nP line.
@@ -70,6 +71,10 @@ pub struct Crossing {
 pub struct Summary {
     /// Case name.
     pub name: String,
+    /// The stability of the harmonic method's linearised system: `stable`,
+    /// `stability`, `least_damped_mode`, `marginal_damping_ratio`.
+    #[serde(flatten)]
+    pub stability: Stability,
     /// Where the case came from (file name, or the built-in example).
     pub source: String,
     /// liftprop's version.
@@ -129,6 +134,7 @@ impl Summary {
         let h = run.harmonic;
         Summary {
             name: case.name.clone(),
+            stability: h.stability.clone(),
             source: source.to_string(),
             version: version.to_string(),
             excitation: h.r.excitation.name(),
@@ -149,6 +155,7 @@ impl Summary {
                 Aero::Full,
                 &h.r,
                 h.elapsed,
+                &h.stability,
                 run.transient,
                 run.transient_elapsed,
                 &[],
