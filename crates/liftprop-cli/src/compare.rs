@@ -6,6 +6,7 @@
 use liftprop::case::Case;
 use liftprop::harmonic::{HarmonicOptions, HarmonicResponse};
 use liftprop::inflow::Harmonics;
+use liftprop::legacy::{AqVariant, LegacyResponse};
 use liftprop::transient::TransientResponse;
 use serde_json::{Value, json};
 
@@ -24,17 +25,17 @@ enum Place {
 
 /// One compared quantity: JSON key prefix, table label, unit, the signal
 /// (place and component) and the factor from SI to the table's unit.
-struct Quantity {
-    key: &'static str,
-    label: &'static str,
-    unit: &'static str,
+pub struct Quantity {
+    pub key: &'static str,
+    pub label: &'static str,
+    pub unit: &'static str,
     place: Place,
     component: usize,
-    scale: f64,
+    pub scale: f64,
 }
 
 impl Quantity {
-    fn of<'a>(&self, p: Periodic<'a>) -> &'a Harmonics {
+    pub fn of<'a>(&self, p: Periodic<'a>) -> &'a Harmonics {
         let all = match self.place {
             Place::Tip => p.tip,
             Place::R75 => p.r75,
@@ -45,7 +46,7 @@ impl Quantity {
 }
 
 /// The quantities whose 1P amplitude and phase are compared (in this order).
-const QUANTITIES: [Quantity; 8] = [
+pub const QUANTITIES: [Quantity; 8] = [
     Quantity {
         key: "tip_u_z",
         label: "tip flap u_z",
@@ -113,9 +114,18 @@ const QUANTITIES: [Quantity; 8] = [
 ];
 
 /// 100 (transient − harmonic) / harmonic; `None` for a vanishing harmonic value.
-fn percent(harmonic: f64, transient: f64) -> Option<f64> {
+pub fn percent(harmonic: f64, transient: f64) -> Option<f64> {
     (harmonic != 0.0 && harmonic.is_finite() && transient.is_finite())
         .then(|| 100.0 * (transient - harmonic) / harmonic)
+}
+
+/// A value in a table's unit as a cell: degrees to 4 digits, mm to 3, else 2.
+pub fn cell(unit: &str, x: f64) -> String {
+    match unit {
+        "°" => format!("{x:.4}"),
+        "mm" => format!("{x:.3}"),
+        _ => format!("{x:.2}"),
+    }
 }
 
 /// An angle difference in degrees wrapped to (−180, 180].
@@ -186,6 +196,9 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
     let mut warnings = setup.warnings();
     let (hr, h_elapsed) = harmonic::solve(case, &setup, HarmonicOptions::from_case(case))?;
     warnings.extend(hr.warnings.iter().cloned());
+    // Its applicability warning (crosswind angle) belongs to `legacy`; the
+    // table's note says what it leaves out.
+    let (lr, l_elapsed) = crate::legacy::solve(case, &setup, AqVariant::Amatt)?;
     for w in &warnings {
         errln!("warning: {w}");
     }
@@ -196,6 +209,8 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
         h_elapsed,
         t: &tr,
         t_elapsed,
+        legacy: &lr,
+        l_elapsed,
     };
     if as_json {
         let v = to_json(case, &res, &warnings);
@@ -213,6 +228,9 @@ pub struct Compared<'a> {
     pub h_elapsed: f64,
     pub t: &'a TransientResponse,
     pub t_elapsed: f64,
+    /// The legacy two-equilibrium estimate (Amatt) about the same state.
+    pub legacy: &'a LegacyResponse,
+    pub l_elapsed: f64,
 }
 
 impl Compared<'_> {
@@ -244,6 +262,27 @@ pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
             deviation.insert(k, json!(r.phase));
         }
     }
+    let lp = crate::legacy::periodic(c.legacy);
+    let mut legacy_deviation = serde_json::Map::new();
+    for r in crate::legacy::rows(lp, hp, tp) {
+        legacy_deviation.insert(
+            format!("{}_vs_harmonic_percent", r.key),
+            json!(r.vs_harmonic),
+        );
+        legacy_deviation.insert(
+            format!("{}_vs_transient_percent", r.key),
+            json!(r.vs_transient),
+        );
+    }
+    let mut legacy = serde_json::Map::new();
+    lp.json_fields(&mut legacy);
+    legacy.insert("variant".into(), json!(c.legacy.variant.name()));
+    legacy.insert("aq_deg_pa".into(), json!(c.legacy.aq.aq_deg_pa()));
+    legacy.insert(
+        "crosswind_angle_deg".into(),
+        json!(c.legacy.aq.crosswind_angle.to_degrees()),
+    );
+    legacy.insert("elapsed_s".into(), json!(c.l_elapsed));
     json!({
         "name": case.name,
         "omega": c.h.omega,
@@ -253,6 +292,8 @@ pub fn to_json(case: &Case, c: &Compared, warnings: &[String]) -> Value {
         "harmonic": h,
         "transient": t,
         "deviation": deviation,
+        "legacy": legacy,
+        "legacy_deviation": legacy_deviation,
         "time_ratio": c.time_ratio(),
         "warnings": warnings,
     })
@@ -275,6 +316,10 @@ fn print_tables(case: &Case, c: &Compared) -> anyhow::Result<()> {
         outln!("note: {note}");
     }
     outln!("deviation = 100 (transient − harmonic) / harmonic; phase Δ = transient − harmonic");
+    outln!(
+        "legacy: the two-equilibrium estimate of Amatt et al. (paper §3.2; quasi-steady, no \
+         inertia, damping or magnification; `liftprop legacy` for more)"
+    );
     outln!();
     let mut t = Table::new(
         &[
@@ -284,19 +329,13 @@ fn print_tables(case: &Case, c: &Compared) -> anyhow::Result<()> {
             "transient",
             "deviation [%]",
             "phase Δ [°]",
+            "legacy",
         ],
-        &[false, false, true, true, true, true],
+        &[false, false, true, true, true, true, true],
     );
-    for r in rows(hp, tp) {
-        let value = |x: f64| {
-            if r.unit == "°" {
-                format!("{x:.4}")
-            } else if r.unit == "mm" {
-                format!("{x:.3}")
-            } else {
-                format!("{x:.2}")
-            }
-        };
+    let legacy = crate::legacy::rows(crate::legacy::periodic(c.legacy), hp, tp);
+    for (r, l) in rows(hp, tp).into_iter().zip(legacy) {
+        let value = |x: f64| cell(r.unit, x);
         let opt = |x: Option<f64>, digits: usize| {
             x.map_or_else(|| "-".to_string(), |v| format!("{v:+.digits$}"))
         };
@@ -311,6 +350,7 @@ fn print_tables(case: &Case, c: &Compared) -> anyhow::Result<()> {
             } else {
                 String::new()
             },
+            value(l.legacy),
         ]);
     }
     out!("{}", t.render());

@@ -8,6 +8,7 @@ mod out;
 mod check;
 mod compare;
 mod harmonic;
+mod legacy;
 mod modes;
 mod periodic;
 mod plots;
@@ -125,6 +126,24 @@ enum Command {
     Compare {
         #[command(flatten)]
         case: CaseArgs,
+        #[command(flatten)]
+        run: TransientArgs,
+    },
+    /// The legacy two-equilibrium estimate (Amatt et al.) beside the harmonic
+    /// method and the transient.
+    ///
+    /// State 0: the steady aeroelastic state; state 1: the same solver with
+    /// the tangential speed of the advancing blade (Ψ* = 90°, U_T = Ωr + v∞
+    /// cos α_H) and the same U_P; amplitude |X₁ − X₀|, X(Ψ) = X₀ + (X₁ − X₀)
+    /// cos(Ψ − Ψ*); the Aq factor (1). Quasi-steady: no inertia, no damping,
+    /// no magnification. Needs rotation.
+    Legacy {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Aq factor: `amatt` (1), or `induced-velocity`, the variant with
+        /// the axial induced velocity after the paper's ref. 25 (flagged).
+        #[arg(long, default_value = "amatt", value_parser = legacy::variant)]
+        variant: liftprop::legacy::AqVariant,
         #[command(flatten)]
         run: TransientArgs,
     },
@@ -295,6 +314,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare { case, run } => {
             let (c, _) = case.load()?;
             compare::run(&c, run.aero, run.steps, case.json)
+        }
+        Command::Legacy { case, variant, run } => {
+            let (c, _) = case.load()?;
+            legacy::run(&c, variant, run.aero, run.steps, case.json)
         }
         Command::Run { case, output, png } => {
             let (c, origin) = case.load()?;

@@ -77,6 +77,9 @@ struct Run<'a> {
     h: Results,
     t: TransientResponse,
     t_elapsed: f64,
+    /// The legacy two-equilibrium estimate (Amatt) about the same state.
+    legacy: liftprop::legacy::LegacyResponse,
+    l_elapsed: f64,
     warnings: Vec<String>,
 }
 
@@ -87,7 +90,7 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         "the dynamic response is excited at multiples of the rotor speed",
     )?;
     let t_options = transient::options(case, AeroArg::Full, None)?;
-    let progress = Progress::new(5);
+    let progress = Progress::new(6);
     progress.step("steady state and modes");
     let setup = Setup::new(case)?;
     progress.step("Campbell diagram");
@@ -95,6 +98,9 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         progress.suspend(|| modes::diagram(case, &modes::default_range(case), CAMPBELL_MODES))?;
     progress.step("harmonic response");
     let h = harmonic::compute_with(case, &setup, HarmonicOptions::from_case(case))?;
+    progress.step("legacy estimate");
+    let (legacy, l_elapsed) =
+        crate::legacy::solve(case, &setup, liftprop::legacy::AqVariant::Amatt)?;
     progress.step("transient (time marching)");
     let (t, t_elapsed) = transient::solve(case, &setup, t_options)?;
     progress.step("writing the report");
@@ -115,6 +121,8 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         h,
         t,
         t_elapsed,
+        legacy,
+        l_elapsed,
         warnings,
     };
     let files = write(&run, dir, png)?;
@@ -199,6 +207,8 @@ fn summary(run: &Run, files: &[String]) -> Value {
         h_elapsed: run.h.elapsed,
         t: &run.t,
         t_elapsed: run.t_elapsed,
+        legacy: &run.legacy,
+        l_elapsed: run.l_elapsed,
     };
     json!({
         "name": case.name,
@@ -227,6 +237,7 @@ fn summary(run: &Run, files: &[String]) -> Value {
         "harmonic": harmonic::to_json(case, &run.h),
         "transient": transient::to_json(case, AeroArg::Full, &run.t, run.t_elapsed, &[]),
         "compare": compare::to_json(case, &compared, &[]),
+        "legacy": crate::legacy::legacy_json(&run.legacy, run.l_elapsed),
         "warnings": run.warnings,
         "files": files,
     })
@@ -265,6 +276,14 @@ fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> 
                 } else {
                     format!("NOT periodic after {} revolutions", run.t.revolutions)
                 }
+            );
+            let l1 = first_amp(&run.legacy.tip[2]);
+            outln!(
+                "  legacy     1P tip flap amplitude {:.3} mm ({:+.2} % from the harmonic result; \
+                 Amatt's two quasi-steady states, Aq = {:.0} deg Pa)",
+                1e3 * l1,
+                100.0 * (l1 - h1) / h1,
+                run.legacy.aq.aq_deg_pa()
             );
         }
     }
@@ -960,10 +979,16 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
             1e3 * run.h.elapsed,
             1e3 * run.t_elapsed
         );
+        let legacy = crate::legacy::rows(
+            crate::legacy::periodic(&run.legacy),
+            harmonic::periodic(r),
+            transient::periodic(&run.t),
+        );
         let rows: Vec<Vec<String>> =
             compare::rows(harmonic::periodic(r), transient::periodic(&run.t))
                 .into_iter()
-                .map(|x| {
+                .zip(&legacy)
+                .map(|(x, l)| {
                     let digits = if x.unit == "°" {
                         4
                     } else if x.unit == "mm" {
@@ -978,6 +1003,8 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
                         f(x.transient, digits),
                         x.deviation.map_or("-".into(), |v| format!("{v:+.2}")),
                         x.phase.map_or("-".into(), |v| format!("{v:+.2}")),
+                        f(l.legacy, digits),
+                        l.vs_transient.map_or("-".into(), |v| format!("{v:+.1}")),
                     ]
                 })
                 .collect();
@@ -989,9 +1016,21 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
                 "transient",
                 "deviation [%]",
                 "phase Δ [°]",
+                "legacy (Amatt)",
+                "legacy vs transient [%]",
             ],
             &rows,
         ));
+        let _ = writeln!(
+            h,
+            "<p class=\"small\">Legacy: the two-equilibrium estimate of Amatt et al. (the paper's \
+             §3.2), {:.1} ms: the steady state and a second, pseudo-steady state at Ψ* = 90° with \
+             U_T = Ωr + {:.2} m/s and the same U_P; amplitude |X₁ − X₀|. {}. It leaves out: {}.</p>",
+            1e3 * run.l_elapsed,
+            run.legacy.tangential_disturbance,
+            esc(&crate::legacy::aq_line(&run.legacy)),
+            esc(&crate::legacy::LEAVES_OUT.join("; "))
+        );
     }
     h.push_str("</section>\n");
 
@@ -1130,6 +1169,8 @@ mod tests {
         let t_options = transient::options(&case, AeroArg::Full, None).unwrap();
         let (t, _) = transient::solve(&case, &setup, t_options).unwrap();
         let warnings = h.warnings.clone();
+        let (legacy, _) =
+            crate::legacy::solve(&case, &setup, liftprop::legacy::AqVariant::Amatt).unwrap();
         let run = Run {
             case: &case,
             origin: "test",
@@ -1138,6 +1179,8 @@ mod tests {
             h,
             t,
             t_elapsed: 0.0,
+            legacy,
+            l_elapsed: 0.0,
             warnings,
         };
         let dir = tempfile::tempdir().unwrap();

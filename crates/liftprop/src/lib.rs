@@ -21,6 +21,7 @@ pub mod case;
 pub mod harmonic;
 pub mod inflow;
 pub mod interp;
+pub mod legacy;
 pub mod loads;
 pub mod modal;
 pub mod pipeline;

@@ -182,6 +182,18 @@ fn evaluate_with(
     airfoils: &[AirfoilModel],
     u_p: &[f64],
 ) -> Evaluation {
+    evaluate_disturbed(case, geometry, airfoils, u_p, 0.0)
+}
+
+/// As [`evaluate_with`] with `tangential` (m/s) added to every section's
+/// tangential speed: U_T = Ω r + `tangential` ([`Disturbance`]).
+fn evaluate_disturbed(
+    case: &Case,
+    geometry: &[Geometry],
+    airfoils: &[AirfoilModel],
+    u_p: &[f64],
+    tangential: f64,
+) -> Evaluation {
     let loss_on_lift = case.analysis.steady_inflow == SteadyInflow::Uniform;
     let op = &case.operating;
     let rot = &case.rotor;
@@ -196,7 +208,7 @@ fn evaluate_with(
             let f = aero::section(
                 &airfoils[af],
                 &air,
-                op.omega * r,
+                op.omega * r + tangential,
                 up,
                 theta,
                 chord,
@@ -426,6 +438,14 @@ enum Inflow {
         /// Converged when |g| ≤ tolerance · λ₀ (at least 1e-13).
         tolerance: f64,
     },
+    /// Not solved: the given λ₀ and an extra tangential speed, m/s (the
+    /// disturbed state of a [`Disturbance`]).
+    Given {
+        /// λ₀ (28) held fixed.
+        lambda0: f64,
+        /// Added to U_T = Ω r, m/s.
+        tangential: f64,
+    },
 }
 
 fn solve_inflow(
@@ -438,6 +458,7 @@ fn solve_inflow(
     let (guess, tolerance) = match inflow_mode {
         Inflow::Solve { guess, tolerance } => (guess, tolerance),
         Inflow::Chord { start: l, .. } => (Some(l), 1e-13),
+        Inflow::Given { lambda0, .. } => (Some(lambda0), 1e-13),
     };
     let op = &case.operating;
     let rot = &case.rotor;
@@ -451,7 +472,17 @@ fn solve_inflow(
     let norm = op.rho * std::f64::consts::PI * rot.radius * rot.radius * tip_speed * tip_speed;
     let mut evaluations = 0usize;
     let mut last_residual = f64::NAN;
-    let (ev, lambda0, iterations) = if op.rho == 0.0 {
+    let (ev, lambda0, iterations) = if let Inflow::Given {
+        lambda0,
+        tangential,
+    } = inflow_mode
+    {
+        let lambda0 = if op.rho == 0.0 { 0.0 } else { lambda0 };
+        let u_p = op.v_inf * op.alpha_h.sin() + lambda0 * tip_speed;
+        let u_p = vec![u_p; geometry.len()];
+        let ev = evaluate_disturbed(case, &geometry, airfoils, &u_p, tangential);
+        (ev, lambda0, 0)
+    } else if op.rho == 0.0 {
         (evaluate(case, &geometry, airfoils, 0.0), 0.0, 0)
     } else if let (Some((ev, l, it)), SteadyInflow::Uniform) = (
         chord_inflow(case, &geometry, airfoils, inflow_mode, norm, mu, mu_z),
@@ -736,6 +767,7 @@ fn load_distribution(
     airfoils: &[AirfoilModel],
     u: &[f64],
     aero: &SteadyAero,
+    tangential: f64,
 ) -> LoadDistribution {
     let op = &case.operating;
     let rot = &case.rotor;
@@ -761,7 +793,7 @@ fn load_distribution(
     let end = |r: f64, near: &SectionResult| -> SectionResult {
         let (_, _, chord, theta, af) = section_at(case, r, 0.0);
         let theta = theta + nodal_at(model, u, 3, r);
-        let u_t = op.omega * r;
+        let u_t = op.omega * r + tangential;
         let f = aero::section(
             &airfoils[af],
             &Air {
@@ -873,6 +905,44 @@ pub fn elastic_from(
     options: ElasticOptions,
     start: Option<ElasticStart>,
 ) -> Result<SteadyElastic, ElasticError> {
+    elastic_impl(case, airfoils, model, options, start, None)
+}
+
+/// A disturbed pseudo-steady flow: the legacy method's second equilibrium
+/// (`crate::legacy`). Every section sees U_T = Ω r + `tangential` and the
+/// undisturbed U_P = v∞ sin α_H + λ₀ Ω R with λ₀ held at the given value
+/// (not re-solved from (28)); the aeroelastic feedback is the same as in
+/// the undisturbed state (elastic twist into the pitch, flap slope tilting
+/// the thrust-direction load), with no inertia and no damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disturbance {
+    /// Added to every section's tangential speed, m/s.
+    pub tangential: f64,
+    /// The uniform inflow ratio λ₀ (28) of the undisturbed state.
+    pub lambda0: f64,
+}
+
+/// The steady aeroelastic equilibrium (3) in the disturbed flow of
+/// `disturbance`, started from `start` (e.g. the undisturbed state).
+pub fn elastic_disturbed(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &crate::beam::BeamModel,
+    options: ElasticOptions,
+    start: Option<ElasticStart>,
+    disturbance: Disturbance,
+) -> Result<SteadyElastic, ElasticError> {
+    elastic_impl(case, airfoils, model, options, start, Some(disturbance))
+}
+
+fn elastic_impl(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &crate::beam::BeamModel,
+    options: ElasticOptions,
+    start: Option<ElasticStart>,
+    disturbance: Option<Disturbance>,
+) -> Result<SteadyElastic, ElasticError> {
     use crate::beam::StaticOptions;
     let omega = case.operating.omega;
     if omega <= 0.0 {
@@ -915,8 +985,12 @@ pub fn elastic_from(
         let geometry = twisted(&state.u);
         // While the deformation is still far from converged, λ₀ need not be
         // exact: to a fraction of the last relative change.
-        let mode = match (slope, last_lambda) {
-            (Some(d), Some(l)) => Inflow::Chord {
+        let mode = match (disturbance, slope, last_lambda) {
+            (Some(d), _, _) => Inflow::Given {
+                lambda0: d.lambda0,
+                tangential: d.tangential,
+            },
+            (None, Some(d), Some(l)) => Inflow::Chord {
                 start: l,
                 slope: Some(d),
                 tolerance: 1e-4 * residual.min(1.0),
@@ -930,11 +1004,12 @@ pub fn elastic_from(
             },
         };
         let aero = solve_inflow(case, geometry.clone(), airfoils, mode, false)?;
-        if uniform && slope.is_none() {
+        if uniform && slope.is_none() && disturbance.is_none() {
             slope = Some(inflow_slope(case, &geometry, airfoils, &aero));
         }
         last_lambda = Some(aero.lambda0);
-        let loads = load_distribution(case, model, airfoils, &state.u, &aero);
+        let tangential = disturbance.map_or(0.0, |d| d.tangential);
+        let loads = load_distribution(case, model, airfoils, &state.u, &aero, tangential);
         let f_ae = model.distributed_load_vector_fn(&|s| loads.at(s));
         // The structure's own nonlinearity (K_G of the stresses) is
         // converged inside, starting from the last state's stresses: that
@@ -982,8 +1057,12 @@ pub fn elastic_from(
             let n = next.u.len();
             // The reported aerodynamics with the section details, for the
             // deformation the loads were computed with.
-            let mode = match (slope, last_lambda) {
-                (Some(d), Some(l)) => Inflow::Chord {
+            let mode = match (disturbance, slope, last_lambda) {
+                (Some(d), _, _) => Inflow::Given {
+                    lambda0: d.lambda0,
+                    tangential: d.tangential,
+                },
+                (None, Some(d), Some(l)) => Inflow::Chord {
                     start: l,
                     slope: Some(d),
                     tolerance: 0.0,
