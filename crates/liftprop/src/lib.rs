@@ -26,5 +26,6 @@ pub mod loads;
 pub mod modal;
 pub mod pipeline;
 pub mod steady;
+pub mod stress;
 pub mod sweep;
 pub mod transient;

@@ -53,6 +53,40 @@ pub struct Case {
     pub structure: Structure,
     /// Dynamic analysis settings.
     pub analysis: Analysis,
+    /// Points of the blade sections where stresses are recovered
+    /// (`[stress.points.NAME]`), in name order; empty when none are given.
+    pub stress_points: Vec<StressPoint>,
+    /// The material's fatigue data (`[fatigue]`), if given.
+    pub fatigue: Option<Fatigue>,
+}
+
+/// A point of every blade section where the axial stress is recovered:
+/// coordinates in the section's principal axes from the shear centre, and
+/// the Young's modulus there, one value per blade station.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StressPoint {
+    /// Name (the key of `[stress.points.NAME]`).
+    pub name: String,
+    /// Chordwise coordinate from the shear centre, + towards the leading edge, m.
+    pub y: Vec<f64>,
+    /// Coordinate normal to the chord from the shear centre, + towards the
+    /// thrust (suction) side, m.
+    pub z: Vec<f64>,
+    /// Young's modulus along the blade axis at the point, Pa.
+    pub modulus: Vec<f64>,
+}
+
+/// Fatigue data of the blade material for the Goodman check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fatigue {
+    /// Ultimate (static) strength S_u, Pa.
+    pub ultimate_strength: f64,
+    /// Endurance limit S_e at the design cycle count (fully reversed), Pa.
+    pub endurance_limit: f64,
+    /// Knock-down factor k on S_e for environment and scatter, 0 < k ≤ 1.
+    pub knock_down: f64,
+    /// The design cycle count S_e belongs to (informative).
+    pub design_cycles: Option<f64>,
 }
 
 /// Rotor geometry.

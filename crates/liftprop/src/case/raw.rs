@@ -114,6 +114,31 @@ pub(crate) struct RawCase {
     pub operating: Option<RawOperating>,
     pub structure: Option<RawStructure>,
     pub analysis: Option<RawAnalysis>,
+    pub stress: Option<RawStress>,
+    pub fatigue: Option<RawFatigue>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawStress {
+    pub points: Option<BTreeMap<String, RawStressPoint>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawStressPoint {
+    pub y: Option<Column<f64>>,
+    pub z: Option<Column<f64>>,
+    pub modulus: Option<Column<f64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFatigue {
+    pub ultimate_strength: Option<f64>,
+    pub endurance_limit: Option<f64>,
+    pub knock_down: Option<f64>,
+    pub design_cycles: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -9,8 +9,8 @@ use super::document::Document;
 use super::error::{CaseError, Problem};
 use super::raw::{Column, RawAirfoil, RawCase};
 use super::{
-    Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, LineariseAbout,
-    Operating, Rotor, SteadyInflow, Structure,
+    Airfoil, AirfoilSource, Analysis, BUILTIN_AIRFOILS, Blade, Case, Damping, Fatigue,
+    LineariseAbout, Operating, Rotor, SteadyInflow, StressPoint, Structure,
 };
 use crate::inflow::InflowModel;
 
@@ -639,6 +639,83 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         inflow_model,
     };
 
+    // [stress] and [fatigue]
+    let mut stress_points = Vec::new();
+    if let Some(points) = raw.stress.and_then(|s| s.points) {
+        for (pname, p) in points {
+            let key = |k: &str| format!("stress.points.{pname}.{k}");
+            let y = c.column(p.y.as_ref(), &key("y"), n, Rule::Finite, "m", None);
+            let z = c.column(p.z.as_ref(), &key("z"), n, Rule::Finite, "m", None);
+            let modulus = c.column(
+                p.modulus.as_ref(),
+                &key("modulus"),
+                n,
+                Rule::Positive,
+                "Pa",
+                None,
+            );
+            for (i, ((&yi, &zi), &ch)) in y.iter().zip(&z).zip(&blade.chord).enumerate() {
+                // A bad chord is reported on its own.
+                if ch > 0.0 && yi.hypot(zi) > ch {
+                    c.problem(
+                        format!("stress.points.{pname}"),
+                        format!(
+                            "the point (y, z) = ({yi}, {zi}) m at station {i} lies more than a \
+                             chord ({ch} m) from the shear centre"
+                        ),
+                    );
+                    break;
+                }
+            }
+            stress_points.push(StressPoint {
+                name: pname,
+                y,
+                z,
+                modulus,
+            });
+        }
+    }
+    let fatigue = raw.fatigue.map(|f| {
+        let su = c.required(
+            f.ultimate_strength,
+            "fatigue.ultimate_strength",
+            "the ultimate strength S_u in Pa",
+        );
+        let se = c.required(
+            f.endurance_limit,
+            "fatigue.endurance_limit",
+            "the endurance limit S_e in Pa at the design cycle count",
+        );
+        let su = su.map_or(1.0, |v| {
+            c.number(v, "fatigue.ultimate_strength", Rule::Positive, "Pa")
+        });
+        let se = se.map_or(1.0, |v| {
+            c.number(v, "fatigue.endurance_limit", Rule::Positive, "Pa")
+        });
+        if se > su {
+            c.problem(
+                "fatigue.endurance_limit",
+                format!("expected S_e <= S_u = {su} Pa (the ultimate strength), got {se}"),
+            );
+        }
+        let k = c.optional(
+            f.knock_down,
+            1.0,
+            "fatigue.knock_down",
+            Rule::Within(1e-6, 1.0),
+            "",
+        );
+        let cycles = f
+            .design_cycles
+            .map(|v| c.number(v, "fatigue.design_cycles", Rule::Positive, "cycles"));
+        Fatigue {
+            ultimate_strength: su,
+            endurance_limit: se,
+            knock_down: k,
+            design_cycles: cycles,
+        }
+    });
+
     Case {
         name,
         rotor,
@@ -647,6 +724,8 @@ fn check(c: &mut Checker, raw: RawCase, base_dir: &Path) -> Case {
         operating,
         structure,
         analysis,
+        stress_points,
+        fatigue,
     }
 }
 
