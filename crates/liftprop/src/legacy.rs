@@ -50,6 +50,14 @@ use crate::case::Case;
 use crate::inflow::Harmonics;
 use crate::steady::{self, Disturbance, ElasticError, ElasticOptions, ElasticStart, SteadyElastic};
 
+/// What the legacy method leaves out, in the paper's words (its §3.2 and 4).
+pub const LEAVES_OUT: [&str; 4] = [
+    "aerodynamic loads and deformations are both quasi-steady: no inertia, no aerodynamic damping",
+    "amplitude magnification due to excitation in the vicinity of resonances is not considered",
+    "crosswind angles are small (it was made for General Aviation propellers below ten degrees)",
+    "aeroelastic interaction limited to steady torsional deformation; only the azimuth of maximum Aq (90°) is solved, X(Ψ) = X₀ + (X₁ − X₀) cos(Ψ − 90°): no phase lag, no 2P..nP",
+];
+
 /// Which Aq factor sets the disturbed state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]

@@ -15,6 +15,7 @@
 
 pub mod aero;
 pub mod airfoil;
+pub mod analyses;
 pub mod banded;
 pub mod beam;
 pub mod case;
@@ -25,6 +26,7 @@ pub mod legacy;
 pub mod loads;
 pub mod modal;
 pub mod pipeline;
+pub mod schema;
 pub mod steady;
 pub mod stress;
 pub mod sweep;
