@@ -8,6 +8,7 @@ use std::io::IsTerminal;
 use std::path::Path;
 
 mod figures;
+mod stress;
 
 use anyhow::Context;
 use liftprop::case::Case;
@@ -80,6 +81,8 @@ struct Run<'a> {
     /// The legacy two-equilibrium estimate (Amatt) about the same state.
     legacy: liftprop::legacy::LegacyResponse,
     l_elapsed: f64,
+    /// Section stresses and the Goodman check (cases with stress points).
+    stress: Option<stress::Stresses>,
     warnings: Vec<String>,
 }
 
@@ -104,8 +107,10 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
     progress.step("transient (time marching)");
     let (t, t_elapsed) = transient::solve(case, &setup, t_options)?;
     progress.step("writing the report");
+    let stress = stress::Stresses::of(case, &setup.model, &h.r, &t);
     let mut warnings = h.warnings.clone();
     warnings.extend(diagram.warnings());
+    warnings.extend(stress.iter().flat_map(|s| s.warnings()));
     if !t.converged {
         warnings.push(format!(
             "transient: not periodic after {} revolutions (last change {:.2e}); its \
@@ -123,6 +128,7 @@ pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> a
         t_elapsed,
         legacy,
         l_elapsed,
+        stress,
         warnings,
     };
     let files = write(&run, dir, png)?;
@@ -149,7 +155,24 @@ fn write(run: &Run, dir: &Path, png: bool) -> anyhow::Result<Vec<String>> {
         ("harmonics.csv".into(), harmonics_csv(run)),
         ("time_history.csv".into(), time_history_csv(run)),
     ];
-    let figures = figures::figures(run);
+    let mut figures = figures::figures(run);
+    if let Some(st) = &run.stress {
+        files.push(("stress.csv".into(), st.csv()));
+        if let Some(svg) = st.goodman_svg() {
+            figures.push(Figure {
+                id: "goodman",
+                title: "Goodman diagram",
+                caption: "Goodman (Haigh) diagram: the mean and alternating axial stress of \
+                          every station and stress point from the harmonic result, the \
+                          allowable line through the knocked-down endurance limit k S_e and \
+                          the ultimate strength S_u (flat for a compressive mean: no credit), \
+                          the material's line without the knock-down, and the critical point \
+                          (smallest safety factor)."
+                    .into(),
+                content: Content::Plots { svg },
+            });
+        }
+    }
     for f in &figures {
         if let (Some(file), Some(svg)) = (f.file(), f.svg()) {
             files.push((file, svg.to_string()));
@@ -217,6 +240,7 @@ fn summary(run: &Run, files: &[String]) -> Summary {
         &run.legacy,
         run.l_elapsed,
     ));
+    s.stress = run.stress.as_ref().map(|x| x.json());
     s
 }
 
@@ -254,6 +278,9 @@ fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> 
                     format!("NOT periodic after {} revolutions", run.t.revolutions)
                 }
             );
+            if let Some(line) = run.stress.as_ref().and_then(|x| x.critical_line()) {
+                outln!("  fatigue    {line}");
+            }
             let l1 = first_amp(&run.legacy.tip[2]);
             outln!(
                 "  legacy     1P tip flap amplitude {:.3} mm ({:+.2} % from the harmonic result; \
@@ -671,6 +698,24 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
         ]);
     }
     h.push_str("<section id=\"key\"><h2>Key results</h2>\n");
+    if let Some(c) = run.stress.as_ref().and_then(|x| {
+        x.goodman
+            .as_ref()
+            .and_then(|g| g.critical_point())
+            .map(|c| (x, c))
+    }) {
+        let (st, c) = c;
+        key.push(vec![
+            "worst Goodman safety factor (critical location)".into(),
+            format!(
+                "{} at {}, s = {} m",
+                f(c.safety_factor, 2),
+                st.names[c.point],
+                f(c.s, 3)
+            ),
+            "-".into(),
+        ]);
+    }
     h.push_str(&table(&["quantity", "value", "unit"], &key));
     h.push_str("</section>\n");
 
@@ -935,6 +980,11 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
     h.push_str(&hub_table(run));
     h.push_str("</section>\n");
 
+    // Stresses and fatigue.
+    if let Some(st) = &run.stress {
+        h.push_str(&st.html(&|x| esc(x)));
+    }
+
     // Harmonic vs transient.
     h.push_str("<section id=\"compare\"><h2>Harmonic vs transient</h2>\n");
     if let Some(why) = &quiet {
@@ -1148,6 +1198,7 @@ mod tests {
             t_elapsed: 0.0,
             legacy,
             l_elapsed: 0.0,
+            stress: None,
             warnings,
         };
         let dir = tempfile::tempdir().unwrap();

@@ -19,6 +19,8 @@ pub mod analyses;
 pub mod banded;
 pub mod beam;
 pub mod case;
+pub mod fatigue;
+
 pub mod harmonic;
 pub mod inflow;
 pub mod interp;

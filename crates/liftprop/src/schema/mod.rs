@@ -16,6 +16,7 @@ pub mod legacy;
 pub mod modes;
 pub mod run;
 pub mod steady;
+pub mod stress;
 pub mod transient;
 
 use serde::Serialize;

@@ -95,6 +95,9 @@ pub struct Summary {
     /// The legacy two-equilibrium estimate (set by the front end that ran it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub legacy: Option<super::legacy::LegacyFields>,
+    /// Section stresses and the Goodman check (cases with stress points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stress: Option<super::stress::StressDoc>,
     /// Every warning of the run.
     pub warnings: Vec<String>,
     /// The files of the report folder.
@@ -157,6 +160,7 @@ impl Summary {
                 &[],
             ),
             legacy: None,
+            stress: None,
             warnings: warnings.to_vec(),
             files: files.to_vec(),
         }
