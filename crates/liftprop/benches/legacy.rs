@@ -65,8 +65,7 @@ fn cost(what: &str, n: usize) {
             }
             "harmonic" => {
                 black_box(
-                    harmonic::solve(&case, &polars, &model, &state, &modes.modes, options)
-                        .unwrap(),
+                    harmonic::solve(&case, &polars, &model, &state, &modes.modes, options).unwrap(),
                 );
             }
             _ => {}

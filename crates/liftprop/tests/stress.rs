@@ -62,9 +62,9 @@ modulus = 4.0e10
 fn internal_loads(case: &Case, p: [f64; 4], omega: f64) -> (BeamModel, Vec<[Harmonics; 6]>) {
     let model = BeamModel::from_case(case);
     let f = model.distributed_load_vector_fn(&|_| p);
-    let prepared = model.prepare_static(omega);
+    let mut prepared = model.prepare_static(omega);
     let sol = model
-        .static_equilibrium_prepared(&prepared, Some(&f), StaticOptions::default(), None)
+        .static_equilibrium_prepared(&mut prepared, Some(&f), StaticOptions::default(), None)
         .unwrap();
     let e = model.elements().len();
     let loads = (0..=e)
