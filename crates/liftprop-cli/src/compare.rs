@@ -5,6 +5,7 @@
 
 use liftprop::analyses::CompareRun;
 use liftprop::case::Case;
+use liftprop::legacy::{AqVariant, LegacyResponse};
 use liftprop::schema::compare::{rows, time_ratio};
 
 use crate::periodic::Setup;
@@ -21,16 +22,26 @@ pub fn run(case: &Case, aero: AeroArg, steps: Option<usize>, as_json: bool) -> a
             errln!("warning: {w}");
         }
     })?;
+    // The legacy estimate beside them; its applicability warning (the
+    // crosswind angle) belongs to `legacy`, the table's note says what it
+    // leaves out.
+    let (lr, l_elapsed) = crate::legacy::solve(case, &setup, AqVariant::Amatt)?;
     if as_json {
-        let doc = liftprop::schema::Compare::of(case, &res);
+        let doc =
+            liftprop::schema::Compare::of(case, &res).with_legacy(&lr, l_elapsed, &res.h, &res.t);
         outln!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
-        print_tables(case, aero, &res)?;
+        print_tables(case, aero, &res, &lr)?;
     }
     Ok(())
 }
 
-fn print_tables(case: &Case, aero: AeroArg, c: &CompareRun) -> anyhow::Result<()> {
+fn print_tables(
+    case: &Case,
+    aero: AeroArg,
+    c: &CompareRun,
+    legacy: &LegacyResponse,
+) -> anyhow::Result<()> {
     let (hp, tp) = (harmonic::periodic(&c.h), transient::periodic(&c.t));
     outln!(
         "harmonic (frequency domain, paper §4.2–4.4) vs transient (time marching, §5.2) \
@@ -48,6 +59,10 @@ fn print_tables(case: &Case, aero: AeroArg, c: &CompareRun) -> anyhow::Result<()
     }
     outln!("stability: {}", harmonic::stability_text(&c.stability));
     outln!("deviation = 100 (transient − harmonic) / harmonic; phase Δ = transient − harmonic");
+    outln!(
+        "legacy: the two-equilibrium estimate of Amatt et al. (paper §3.2; quasi-steady, no \
+         inertia, damping or magnification; `liftprop legacy` for more)"
+    );
     outln!();
     let mut t = Table::new(
         &[
@@ -57,10 +72,12 @@ fn print_tables(case: &Case, aero: AeroArg, c: &CompareRun) -> anyhow::Result<()
             "transient",
             "deviation [%]",
             "phase Δ [°]",
+            "legacy",
         ],
-        &[false, false, true, true, true, true],
+        &[false, false, true, true, true, true, true],
     );
-    for r in rows(hp, tp) {
+    let lrows = liftprop::schema::legacy::rows(liftprop::schema::legacy::periodic(legacy), hp, tp);
+    for (r, l) in rows(hp, tp).into_iter().zip(lrows) {
         let value = |x: f64| {
             if r.unit == "°" {
                 format!("{x:.4}")
@@ -84,6 +101,7 @@ fn print_tables(case: &Case, aero: AeroArg, c: &CompareRun) -> anyhow::Result<()
             } else {
                 String::new()
             },
+            value(l.legacy),
         ]);
     }
     out!("{}", t.render());

@@ -8,6 +8,7 @@ use std::io::IsTerminal;
 use std::path::Path;
 
 mod figures;
+mod stress;
 
 use anyhow::Context;
 use liftprop::case::Case;
@@ -78,6 +79,11 @@ struct Run<'a> {
     h: Results,
     t: TransientResponse,
     t_elapsed: f64,
+    /// The legacy two-equilibrium estimate (Amatt) about the same state.
+    legacy: liftprop::legacy::LegacyResponse,
+    l_elapsed: f64,
+    /// Section stresses and the Goodman check (cases with stress points).
+    stress: Option<stress::Stresses>,
     warnings: Vec<String>,
 }
 
@@ -99,11 +105,16 @@ fn compute<'a>(case: &'a Case, origin: &'a str, progress: &Progress) -> anyhow::
         progress.suspend(|| modes::diagram(case, &modes::default_range(case), CAMPBELL_MODES))?;
     progress.step("harmonic response");
     let h = harmonic::compute_with(case, &setup, HarmonicOptions::from_case(case))?;
+    progress.step("legacy estimate");
+    let (legacy, l_elapsed) =
+        crate::legacy::solve(case, &setup, liftprop::legacy::AqVariant::Amatt)?;
     progress.step("transient (time marching)");
     let (t, t_elapsed) = transient::solve(case, &setup, t_options)?;
     progress.step("writing the report");
+    let stress = stress::Stresses::of(case, &setup.model, &h.r, &t);
     let mut warnings = h.warnings.clone();
     warnings.extend(diagram.warnings());
+    warnings.extend(stress.iter().flat_map(|s| s.warnings()));
     if !t.converged {
         warnings.push(format!(
             "transient: not periodic after {} revolutions (last change {:.2e} of the scale of \
@@ -123,6 +134,9 @@ fn compute<'a>(case: &'a Case, origin: &'a str, progress: &Progress) -> anyhow::
         h,
         t,
         t_elapsed,
+        legacy,
+        l_elapsed,
+        stress,
         warnings,
     };
     Ok(run)
@@ -159,7 +173,7 @@ pub fn write_folder(case: &Case, origin: &str, dir: &Path, png: bool) -> anyhow:
 
 pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> anyhow::Result<()> {
     prepare_folder(dir)?;
-    let progress = Progress::new(5);
+    let progress = Progress::new(6);
     let run = compute(case, origin, &progress)?;
     let files = write(&run, dir, png)?;
     progress.finish();
@@ -185,7 +199,24 @@ fn write(run: &Run, dir: &Path, png: bool) -> anyhow::Result<Vec<String>> {
         ("harmonics.csv".into(), harmonics_csv(run)),
         ("time_history.csv".into(), time_history_csv(run)),
     ];
-    let figures = figures::figures(run);
+    let mut figures = figures::figures(run);
+    if let Some(st) = &run.stress {
+        files.push(("stress.csv".into(), st.csv()));
+        if let Some(svg) = st.goodman_svg() {
+            figures.push(Figure {
+                id: "goodman",
+                title: "Goodman diagram",
+                caption: "Goodman (Haigh) diagram: the mean and alternating axial stress of \
+                          every station and stress point from the harmonic result, the \
+                          allowable line through the knocked-down endurance limit k S_e and \
+                          the ultimate strength S_u (flat for a compressive mean: no credit), \
+                          the material's line without the knock-down, and the critical point \
+                          (smallest safety factor)."
+                    .into(),
+                content: Content::Plots { svg },
+            });
+        }
+    }
     for f in &figures {
         if let (Some(file), Some(svg)) = (f.file(), f.svg()) {
             files.push((file, svg.to_string()));
@@ -237,7 +268,7 @@ fn summary(run: &Run, files: &[String]) -> Summary {
         transient: &run.t,
         transient_elapsed: run.t_elapsed,
     };
-    Summary::new(
+    let mut s = Summary::new(
         run.case,
         run.origin,
         env!("CARGO_PKG_VERSION"),
@@ -245,7 +276,16 @@ fn summary(run: &Run, files: &[String]) -> Summary {
         crossings,
         &run.warnings,
         files,
-    )
+    );
+    s.compare = s
+        .compare
+        .with_legacy(&run.legacy, run.l_elapsed, &run.h.r, &run.t);
+    s.legacy = Some(liftprop::schema::legacy::LegacyFields::new(
+        &run.legacy,
+        run.l_elapsed,
+    ));
+    s.stress = run.stress.as_ref().map(|x| x.json());
+    s
 }
 
 fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> {
@@ -281,6 +321,17 @@ fn print_summary(run: &Run, dir: &Path, files: &[String]) -> anyhow::Result<()> 
                 } else {
                     format!("NOT periodic after {} revolutions", run.t.revolutions)
                 }
+            );
+            if let Some(line) = run.stress.as_ref().and_then(|x| x.critical_line()) {
+                outln!("  fatigue    {line}");
+            }
+            let l1 = first_amp(&run.legacy.tip[2]);
+            outln!(
+                "  legacy     1P tip flap amplitude {:.3} mm ({:+.2} % from the harmonic result; \
+                 Amatt's two quasi-steady states, Aq = {:.0} deg Pa)",
+                1e3 * l1,
+                100.0 * (l1 - h1) / h1,
+                run.legacy.aq.aq_deg_pa()
             );
         }
     }
@@ -698,6 +749,24 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
         ]);
     }
     h.push_str("<section id=\"key\"><h2>Key results</h2>\n");
+    if let Some(c) = run.stress.as_ref().and_then(|x| {
+        x.goodman
+            .as_ref()
+            .and_then(|g| g.critical_point())
+            .map(|c| (x, c))
+    }) {
+        let (st, c) = c;
+        key.push(vec![
+            "worst Goodman safety factor (critical location)".into(),
+            format!(
+                "{} at {}, s = {} m",
+                f(c.safety_factor, 2),
+                st.names[c.point],
+                f(c.s, 3)
+            ),
+            "-".into(),
+        ]);
+    }
     h.push_str(&table(&["quantity", "value", "unit"], &key));
     h.push_str("</section>\n");
 
@@ -962,6 +1031,11 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
     h.push_str(&hub_table(run));
     h.push_str("</section>\n");
 
+    // Stresses and fatigue.
+    if let Some(st) = &run.stress {
+        h.push_str(&st.html(&|x| esc(x)));
+    }
+
     // Harmonic vs transient.
     h.push_str("<section id=\"compare\"><h2>Harmonic vs transient</h2>\n");
     if let Some(why) = &quiet {
@@ -975,10 +1049,16 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
             1e3 * run.h.elapsed,
             1e3 * run.t_elapsed
         );
+        let legacy = schema::legacy::rows(
+            schema::legacy::periodic(&run.legacy),
+            harmonic::periodic(r),
+            transient::periodic(&run.t),
+        );
         let rows: Vec<Vec<String>> =
             schema::compare::rows(harmonic::periodic(r), transient::periodic(&run.t))
                 .into_iter()
-                .map(|x| {
+                .zip(&legacy)
+                .map(|(x, l)| {
                     let digits = if x.unit == "°" {
                         4
                     } else if x.unit == "mm" {
@@ -993,6 +1073,8 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
                         f(x.transient, digits),
                         x.deviation.map_or("-".into(), |v| format!("{v:+.2}")),
                         x.phase.map_or("-".into(), |v| format!("{v:+.2}")),
+                        f(l.legacy, digits),
+                        l.vs_transient.map_or("-".into(), |v| format!("{v:+.1}")),
                     ]
                 })
                 .collect();
@@ -1004,9 +1086,21 @@ fn html(run: &Run, figures: &[Figure], files: &[String]) -> String {
                 "transient",
                 "deviation [%]",
                 "phase Δ [°]",
+                "legacy (Amatt)",
+                "legacy vs transient [%]",
             ],
             &rows,
         ));
+        let _ = writeln!(
+            h,
+            "<p class=\"small\">Legacy: the two-equilibrium estimate of Amatt et al. (the paper's \
+             §3.2), {:.1} ms: the steady state and a second, pseudo-steady state at Ψ* = 90° with \
+             U_T = Ωr + {:.2} m/s and the same U_P; amplitude |X₁ − X₀|. {}. It leaves out: {}.</p>",
+            1e3 * run.l_elapsed,
+            run.legacy.tangential_disturbance,
+            esc(&crate::legacy::aq_line(&run.legacy)),
+            esc(&liftprop::legacy::LEAVES_OUT.join("; "))
+        );
     }
     h.push_str("</section>\n");
 
@@ -1143,6 +1237,8 @@ mod tests {
         let t_options = transient::options(&case, AeroArg::Full, None).unwrap();
         let (t, _) = transient::solve(&case, &setup, t_options).unwrap();
         let warnings = h.warnings.clone();
+        let (legacy, _) =
+            crate::legacy::solve(&case, &setup, liftprop::legacy::AqVariant::Amatt).unwrap();
         let run = Run {
             case: &case,
             origin: "test",
@@ -1151,6 +1247,9 @@ mod tests {
             h,
             t,
             t_elapsed: 0.0,
+            legacy,
+            l_elapsed: 0.0,
+            stress: None,
             warnings,
         };
         let dir = tempfile::tempdir().unwrap();

@@ -167,7 +167,29 @@ fn dynamic_documents_are_the_library_schema() {
     let doc = without_times(cli_json(&["compare", "--steps", "240", "--aero", "linear"]));
     assert_keeps_fields("compare", &doc);
     let c = analyses::compare(&case, liftprop::transient::Aero::Linear, Some(240)).unwrap();
-    assert_eq!(doc, lib(&schema::Compare::of(&case, &c)));
+    let setup = analyses::Setup::new(&case).unwrap();
+    let (l, l_elapsed) =
+        analyses::legacy_solve(&case, &setup, liftprop::legacy::AqVariant::Amatt).unwrap();
+    let want = schema::Compare::of(&case, &c).with_legacy(&l, l_elapsed, &c.h, &c.t);
+    assert_eq!(doc, without_times(lib(&want)));
+
+    // `legacy --json` is the library's LegacyDoc of the same three results.
+    let doc = without_times(cli_json(&["legacy", "--steps", "240", "--aero", "linear"]));
+    let mut warnings = setup.warnings();
+    warnings.extend(l.warnings.iter().cloned());
+    warnings.extend(c.h.warnings.iter().cloned());
+    let want = schema::LegacyDoc::new(
+        &case,
+        &l,
+        l_elapsed,
+        &c.h,
+        c.h_elapsed,
+        &c.t,
+        c.t_elapsed,
+        liftprop::transient::Aero::Linear,
+        &warnings,
+    );
+    assert_eq!(doc, without_times(lib(&want)));
 }
 
 #[test]

@@ -734,6 +734,27 @@ pub fn compare_with(
     })
 }
 
+/// The legacy two-equilibrium estimate ([`crate::legacy`]) about the state
+/// of `setup`, and the seconds it took.
+pub fn legacy_solve(
+    case: &Case,
+    setup: &Setup,
+    variant: crate::legacy::AqVariant,
+) -> Result<(crate::legacy::LegacyResponse, f64), AnalysisError> {
+    let start = std::time::Instant::now();
+    let r = crate::legacy::solve(
+        case,
+        &setup.airfoils,
+        &setup.model,
+        &setup.state,
+        crate::legacy::LegacyOptions {
+            variant,
+            ..crate::legacy::LegacyOptions::default()
+        },
+    )?;
+    Ok((r, start.elapsed().as_secs_f64()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

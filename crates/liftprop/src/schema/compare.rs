@@ -22,17 +22,17 @@ enum Place {
 
 /// One compared quantity: JSON key prefix, table label, unit, the signal
 /// (place and component) and the factor from SI to the table's unit.
-struct Quantity {
-    key: &'static str,
-    label: &'static str,
-    unit: &'static str,
+pub(crate) struct Quantity {
+    pub(crate) key: &'static str,
+    pub(crate) label: &'static str,
+    pub(crate) unit: &'static str,
     place: Place,
     component: usize,
-    scale: f64,
+    pub(crate) scale: f64,
 }
 
 impl Quantity {
-    fn of<'a>(&self, p: Periodic<'a>) -> &'a Harmonics {
+    pub(crate) fn of<'a>(&self, p: Periodic<'a>) -> &'a Harmonics {
         let all = match self.place {
             Place::Tip => p.tip,
             Place::R75 => p.r75,
@@ -43,7 +43,7 @@ impl Quantity {
 }
 
 /// The quantities whose 1P amplitude and phase are compared (in this order).
-const QUANTITIES: [Quantity; 8] = [
+pub(crate) const QUANTITIES: [Quantity; 8] = [
     Quantity {
         key: "tip_u_z",
         label: "tip flap u_z",
@@ -111,7 +111,7 @@ const QUANTITIES: [Quantity; 8] = [
 ];
 
 /// 100 (transient − harmonic) / harmonic; `None` for a vanishing harmonic value.
-fn percent(harmonic: f64, transient: f64) -> Option<f64> {
+pub(crate) fn percent(harmonic: f64, transient: f64) -> Option<f64> {
     (harmonic != 0.0 && harmonic.is_finite() && transient.is_finite())
         .then(|| 100.0 * (transient - harmonic) / harmonic)
 }
@@ -256,9 +256,35 @@ pub struct Compare {
     pub time_ratio: Option<f64>,
     /// Everything the user should know.
     pub warnings: Vec<String>,
+    /// The legacy two-equilibrium estimate about the same state
+    /// ([`Compare::with_legacy`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub legacy: Option<super::legacy::LegacySide>,
+    /// Its deviations from the harmonic and the transient result.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub legacy_deviation: Option<super::legacy::SideDeviation>,
 }
 
 impl Compare {
+    /// The comparison with the legacy estimate `l` (computed in `elapsed`
+    /// seconds) about the same state beside the harmonic `h` and transient `t`.
+    pub fn with_legacy(
+        mut self,
+        l: &crate::legacy::LegacyResponse,
+        elapsed: f64,
+        h: &HarmonicResponse,
+        t: &TransientResponse,
+    ) -> Compare {
+        let rows = super::legacy::rows(
+            super::legacy::periodic(l),
+            Periodic::harmonic(h),
+            Periodic::transient(t),
+        );
+        self.legacy = Some(super::legacy::LegacySide::new(l, elapsed));
+        self.legacy_deviation = Some(super::legacy::SideDeviation(rows));
+        self
+    }
+
     /// The comparison of the harmonic response `h` (computed in `h_elapsed`
     /// seconds, with the stability `stability` of its system) and the
     /// transient `t` (in `t_elapsed` s, with `aero`).
@@ -298,6 +324,8 @@ impl Compare {
             deviation: Deviation(rows(hp, tp)),
             time_ratio: time_ratio(h_elapsed, t_elapsed),
             warnings: warnings.to_vec(),
+            legacy: None,
+            legacy_deviation: None,
         }
     }
 

@@ -12,9 +12,11 @@
 
 pub mod compare;
 pub mod harmonic;
+pub mod legacy;
 pub mod modes;
 pub mod run;
 pub mod steady;
+pub mod stress;
 pub mod transient;
 
 use serde::Serialize;
@@ -24,6 +26,7 @@ use crate::inflow::Harmonics;
 
 pub use compare::Compare;
 pub use harmonic::Harmonic;
+pub use legacy::LegacyDoc;
 pub use modes::{CampbellDoc, ModesDoc};
 pub use run::Summary;
 pub use steady::Steady;

@@ -97,6 +97,12 @@ pub struct Summary {
     pub transient: Transient,
     /// Their comparison.
     pub compare: Compare,
+    /// The legacy two-equilibrium estimate (set by the front end that ran it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub legacy: Option<super::legacy::LegacyFields>,
+    /// Section stresses and the Goodman check (cases with stress points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stress: Option<super::stress::StressDoc>,
     /// Every warning of the run.
     pub warnings: Vec<String>,
     /// The files of the report folder.
@@ -160,6 +166,8 @@ impl Summary {
                 run.transient_elapsed,
                 &[],
             ),
+            legacy: None,
+            stress: None,
             warnings: warnings.to_vec(),
             files: files.to_vec(),
         }
