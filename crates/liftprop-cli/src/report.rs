@@ -172,6 +172,11 @@ pub fn write_folder(case: &Case, origin: &str, dir: &Path, png: bool) -> anyhow:
 }
 
 pub fn run(case: &Case, origin: &str, dir: &Path, png: bool, as_json: bool) -> anyhow::Result<()> {
+    periodic::need_rotation(
+        case,
+        "run",
+        "the dynamic response is excited at multiples of the rotor speed",
+    )?;
     prepare_folder(dir)?;
     let progress = Progress::new(6);
     let run = compute(case, origin, &progress)?;

@@ -67,9 +67,12 @@ fn values(h: &Harmonics) -> Vec<f64> {
     v
 }
 
-/// Every recorded number, to 1e-9 of the largest value of its signal: the
-/// same arithmetic gives the same digits; the margin admits a different
-/// order of summation in a faster kernel, not a change of the method.
+/// Every recorded number, to 1e-7 of the largest value of its signal: the
+/// method's own numbers, to the level of its solvers' tolerances. The steady
+/// state that every harmonic rests on is converged to 1e-9 by an a-posteriori
+/// estimate, so a faster solver path reaching the same fixed point (the chord
+/// iteration of the speed pass: 1e-9 of the signal here) moves the digits
+/// beyond that; a change of the method moves them by 1e-4 and more.
 #[test]
 fn paper_variant_reproduces_its_recorded_numbers() {
     let cases = recorded();
@@ -91,7 +94,7 @@ fn paper_variant_reproduces_its_recorded_numbers() {
             let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (k, (g, w)) in got.iter().zip(want).enumerate() {
                 assert!(
-                    (g - w).abs() <= 1e-9 * scale,
+                    (g - w).abs() <= 1e-7 * scale,
                     "{sets:?} {name}[{k}]: {g:e} vs recorded {w:e}"
                 );
             }

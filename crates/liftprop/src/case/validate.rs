@@ -242,7 +242,25 @@ pub(crate) fn case_from_document(doc: &Document, base_dir: &Path) -> Result<Case
         // The other problems, but not those of the removed values (which
         // would be "missing").
         let bare = |k: &str| k.split('[').next().unwrap_or(k).to_string();
-        let removed: Vec<String> = wrong.iter().map(|p| bare(&p.key)).collect();
+        let mut removed: Vec<String> = wrong.iter().map(|p| bare(&p.key)).collect();
+        // A misspelt key leaves the key it was meant to be "missing": the
+        // "did you mean" of the first problem says it already.
+        for p in &wrong {
+            if let Some(best) = p
+                .message
+                .split("did you mean `")
+                .nth(1)
+                .and_then(|t| t.split('`').next())
+            {
+                let key = bare(&p.key);
+                let parent = key.rsplit_once('.').map_or("", |(a, _)| a);
+                removed.push(if parent.is_empty() {
+                    best.to_string()
+                } else {
+                    format!("{parent}.{best}")
+                });
+            }
+        }
         let own = |k: &str| {
             let k = bare(k);
             removed.iter().any(|r| {
