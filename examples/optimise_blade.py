@@ -31,7 +31,13 @@ from liftprop.openmdao import PropellerLoads
 
 
 def build(maxiter: int) -> om.Problem:
-    base = liftprop.Case.example()
+    # The example's stress points sit at fixed distances from the shear
+    # centre, valid for its chord; the optimiser changes the chord, so the
+    # study leaves the stress recovery out.
+    doc = liftprop.Case.example().to_dict()
+    doc.pop("stress", None)
+    doc.pop("fatigue", None)
+    base = liftprop.Case.from_dict(doc)
     p = om.Problem(reports=False)
     m = p.model
     ivc = m.add_subsystem("design", om.IndepVarComp(), promotes=["*"])

@@ -16,6 +16,9 @@ def test_case_round_trip_and_check(example, tmp_path):
     assert again.to_dict() == d
     # check() is `liftprop check --json` but for the source.
     cli = cli_json("check")
+    # The command also prints the case's and the polars' plausibility
+    # warnings (issue 12); check() returns the derived quantities alone.
+    assert cli.pop("warnings") == []
     assert example.check() == cli
     # A file: TOML written by `liftprop example`.
     import subprocess
@@ -117,7 +120,13 @@ def test_transient_and_compare(example):
     assert t.tip_history.shape == (t.steps_per_revolution, 3)
     assert t.psi[-1] == pytest.approx(2 * np.pi)
     c = liftprop.compare(example, aero="linear", steps=240)
-    assert without_times(c.to_dict()) == without_times(cli_json("compare", "--aero", "linear", "--steps", "240"))
+    cli = without_times(cli_json("compare", "--aero", "linear", "--steps", "240"))
+    # The command adds the legacy estimate beside the two methods (issue 19);
+    # compare() is the two methods.
+    assert "legacy" in cli
+    cli.pop("legacy")
+    cli.pop("legacy_deviation", None)
+    assert without_times(c.to_dict()) == cli
     assert abs(c.deviation["tip_u_z_1p_percent"]) < 5.0
 
 
