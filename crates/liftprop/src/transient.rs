@@ -230,6 +230,36 @@ struct NodeAero<'a> {
 /// radii of `nodes` (sections of the steady loads), with the motion of the
 /// finite-element field there.
 #[allow(clippy::too_many_arguments)]
+/// A node or section of the load evaluation: its airfoil and its section
+/// loads in the steady state (zero where the section sees no air).
+fn node_aero<'a>(
+    case: &Case,
+    airfoils: &'a [AirfoilModel],
+    air: &aero::Air,
+    approx: Approximations,
+    x: SectionReference,
+    field: [f64; 6],
+) -> NodeAero<'a> {
+    let airfoil = &airfoils[steady::section_at(case, x.r, 0.0).4];
+    let rest = SectionInflow {
+        u_t: x.u_t,
+        u_p: x.u_p,
+        u_r: 0.0,
+        phi_dot: 0.0,
+    };
+    let steady = if x.w > 1e-9 && air.rho > 0.0 {
+        aero::quasi_steady(airfoil, air, &x, &rest, &SectionMotion::steady(&x), approx).vector()
+    } else {
+        [0.0; 4]
+    };
+    NodeAero {
+        reference: x,
+        airfoil,
+        steady,
+        field,
+    }
+}
+
 fn section_load_change(
     nodes: &[NodeAero],
     model: &BeamModel,
@@ -389,27 +419,7 @@ pub fn solve(
     let references = harmonic::node_references(case, airfoils, model, state);
     let nodes: Vec<NodeAero> = references
         .into_iter()
-        .map(|x| {
-            let airfoil = &airfoils[steady::section_at(case, x.r, 0.0).4];
-            let rest = SectionInflow {
-                u_t: x.u_t,
-                u_p: x.u_p,
-                u_r: 0.0,
-                phi_dot: 0.0,
-            };
-            let steady = if x.w > 1e-9 && air.rho > 0.0 {
-                aero::quasi_steady(airfoil, &air, &x, &rest, &SectionMotion::steady(&x), approx)
-                    .vector()
-            } else {
-                [0.0; 4]
-            };
-            NodeAero {
-                reference: x,
-                airfoil,
-                steady,
-                field: [0.0; 6],
-            }
-        })
+        .map(|x| node_aero(case, airfoils, &air, approx, x, [0.0; 6]))
         .collect();
 
     // The sections of the steady loads, for the projection like the steady
@@ -421,25 +431,8 @@ pub fn solve(
             .iter()
             .map(|&r| {
                 let x = harmonic::reference_at(case, airfoils, model, state, r);
-                let airfoil = &airfoils[steady::section_at(case, x.r, 0.0).4];
-                let rest = SectionInflow {
-                    u_t: x.u_t,
-                    u_p: x.u_p,
-                    u_r: 0.0,
-                    phi_dot: 0.0,
-                };
-                let steady = if x.w > 1e-9 && air.rho > 0.0 {
-                    aero::quasi_steady(airfoil, &air, &x, &rest, &SectionMotion::steady(&x), approx)
-                        .vector()
-                } else {
-                    [0.0; 4]
-                };
-                NodeAero {
-                    field: model.displacement_at(&state.structure.u, x.r),
-                    reference: x,
-                    airfoil,
-                    steady,
-                }
+                let field = model.displacement_at(&state.structure.u, x.r);
+                node_aero(case, airfoils, &air, approx, x, field)
             })
             .collect(),
     };

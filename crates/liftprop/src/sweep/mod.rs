@@ -203,6 +203,7 @@ impl Study {
         }
         let template = Record::template(&design, self.options, harmonics);
         // invariant: the template sets every cell (tested)
+        // invariant: the template sets every column
         Layout::of_template(&template).expect("the record template sets every column")
     }
 
@@ -220,6 +221,7 @@ impl Study {
         }
         // invariant: every position belongs to exactly one chain
         out.into_iter()
+            // invariant: chains partition the points
             .map(|r| r.expect("every point is in a chain"))
             .collect()
     }
@@ -1278,6 +1280,7 @@ impl Record {
     /// The flat view: (column name, cell) in field order.
     pub fn flat(&self) -> Vec<(String, Cell)> {
         // invariant: a Record serializes to a table with string keys
+        // invariant: records are flat structs of scalars
         flat::flatten(self).expect("a record serializes to a table")
     }
 
