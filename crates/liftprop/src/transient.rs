@@ -226,10 +226,6 @@ struct NodeAero<'a> {
     field: [f64; 6],
 }
 
-/// The section loads p − p_std of the state (u, u̇) at azimuth ψ at the
-/// radii of `nodes` (sections of the steady loads), with the motion of the
-/// finite-element field there.
-#[allow(clippy::too_many_arguments)]
 /// A node or section of the load evaluation: its airfoil and its section
 /// loads in the steady state (zero where the section sees no air).
 fn node_aero<'a>(
@@ -260,6 +256,10 @@ fn node_aero<'a>(
     }
 }
 
+/// The section loads p − p_std of the state (u, u̇) at azimuth ψ at the
+/// radii of `nodes` (sections of the steady loads), with the motion of the
+/// finite-element field there.
+#[allow(clippy::too_many_arguments)]
 fn section_load_change(
     nodes: &[NodeAero],
     model: &BeamModel,
