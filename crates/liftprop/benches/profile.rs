@@ -14,7 +14,10 @@
 //! points along the rpm of the `sweep` bench, warm-started from each other;
 //! `sweep`: the 1,000-point envelope of the `sweep` bench on the current
 //! rayon pool) and
-//! how often to repeat it. Prints the wall time per repetition (meaningful
+//! how often to repeat it, then any `--set`-style overrides of the example
+//! (e.g. `analysis.linearisation="paper" analysis.unsteady="quasi-steady"`
+//! for the paper's method; `pipeline`, `modes`, `chain` and `sweep`).
+//! Prints the wall time per repetition (meaningful
 //! only on a quiet machine). Under `cargo bench` (argument `--bench`) it
 //! runs the pipeline a few times as a smoke test. `numbers` prints the key
 //! results of a few design points to full precision (to compare a speed-up
@@ -36,7 +39,12 @@ fn main() {
         .collect();
     let work = args.first().map_or("pipeline", String::as_str);
     let repeat: usize = args.get(1).and_then(|n| n.parse().ok()).unwrap_or(20);
-    let case = Case::example(&[]).unwrap();
+    let sets: Vec<liftprop::case::Override> = args
+        .iter()
+        .skip(2)
+        .map(|s| liftprop::case::Override::parse(s).unwrap())
+        .collect();
+    let case = Case::example(&sets).unwrap();
     let polars = airfoil::load(&case).unwrap();
     let model = BeamModel::from_case(&case);
     match work {
@@ -76,7 +84,7 @@ fn main() {
                 Axis::range("operating.rpm", 1700.0, 2300.0, 20, false),
             ])
             .unwrap();
-            let study = Study::example(&[], StudyOptions::default()).unwrap();
+            let study = Study::example(&sets, StudyOptions::default()).unwrap();
             let start = Instant::now();
             for _ in 0..repeat {
                 black_box(study.evaluate(black_box(&points)));
@@ -92,7 +100,7 @@ fn main() {
             // The 16-point rpm chain of the sweep bench, warm-started.
             let chain =
                 sweep::grid(&[Axis::range("operating.rpm", 1850.0, 2300.0, 16, false)]).unwrap();
-            let study = Study::example(&[], StudyOptions::default()).unwrap();
+            let study = Study::example(&sets, StudyOptions::default()).unwrap();
             let start = Instant::now();
             for _ in 0..repeat {
                 black_box(study.evaluate(black_box(&chain)));
