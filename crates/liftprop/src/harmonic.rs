@@ -1115,12 +1115,15 @@ fn harmonic_balance(
     // The motion of each harmonic at the quadrature points, renewed with
     // the harmonic.
     let elements = projected.stiffness.len();
-    let mut motion: Vec<Vec<ElementMotion>> = (0..elements)
+    let mut motion: Vec<CoupledMotion> = (0..elements)
         .map(|e| {
-            u.iter()
+            let motion: Vec<ElementMotion> = u
+                .iter()
                 .enumerate()
                 .map(|(q, uq)| projected.element_motion(model, e, q, uq, omega))
-                .collect()
+                .collect();
+            let angles = projected.lag_angles(e, &motion);
+            CoupledMotion { motion, angles }
         })
         .collect();
     let mut change = f64::INFINITY;
@@ -1148,7 +1151,12 @@ fn harmonic_balance(
             largest_change = largest_change.max(d);
             u[p] = next;
             for (e, m) in motion.iter_mut().enumerate() {
-                m[p] = projected.element_motion(model, e, p, &u[p], omega);
+                m.set(
+                    projected,
+                    e,
+                    p,
+                    projected.element_motion(model, e, p, &u[p], omega),
+                );
             }
         }
         let largest = u.iter().map(|v| norm(v)).fold(0.0f64, f64::max);
@@ -1217,7 +1225,7 @@ pub fn evaluate(
             let motion = p.response_motion(model, e, &all, omega);
             for (h, u) in all.iter().enumerate() {
                 let w = h as f64 * omega;
-                let mut fe = p.element_loads_with(model, e, h, &all, motion.as_deref(), omega);
+                let mut fe = p.element_loads_with(model, e, h, &all, motion.as_ref(), omega);
                 if let (Some(c), true) = (&unsteady, h > 0) {
                     // Projected from the sections like the rest (exact).
                     let de = c.element_loads(model, e, h, u);
@@ -1890,6 +1898,123 @@ struct QuadraturePoint {
     /// harmonics of the Fourier analysis); m = 0 (the mean, which the
     /// element matrices carry) zero. Empty without periodic coupling.
     jac: Vec<SplitJacobian>,
+    /// The circulation lag of the periodic coupling (periodic coupling with
+    /// an unsteady model only).
+    lag: Option<LagPoint>,
+}
+
+/// The Jacobian's part through the 3/4-chord angle at a quadrature point,
+/// ∂p/∂q = (∂p/∂α_eff)(∂α/∂q) + the rest, as two-sided harmonics over the
+/// revolution (index M + m, m ∈ −M..=M, M the Jacobian harmonics kept), and
+/// the lift deficiency's change C(k_r) − 1 of each harmonic r of the angle
+/// (docs/harmonic.md, "The circulation lag of the periodic coupling").
+#[derive(Debug, Clone, PartialEq)]
+struct LagPoint {
+    /// ∂α/∂q_k (per unit of the motion variable k).
+    a: Vec<[Complex64; MOTION_VARIABLES]>,
+    /// ∂p_c/∂α_eff, N/m and N m/m per rad.
+    b: Vec<[Complex64; 4]>,
+    /// C(k_r) − 1, k_r = rΩ b/w₀ (conjugate for r < 0, 0 for r = 0).
+    d: Vec<Complex64>,
+}
+
+impl LagPoint {
+    /// The harmonics r ∈ −M..=M of the 3/4-chord angle of the motion:
+    /// A_r = Σ_q a_{r−q} · z_q over q ∈ −n..=n (z_−q = conj z_q), the motion
+    /// `motion[q]` (two-sided, q ≥ 0) at quadrature point `g`.
+    fn angles(&self, motion: &[ElementMotion], g: usize) -> Vec<Complex64> {
+        let top = (self.a.len() / 2) as isize;
+        let n = motion.len() as isize - 1;
+        let mut out = vec![Complex64::new(0.0, 0.0); self.a.len()];
+        for q in -n..=n {
+            let z = motion[q.unsigned_abs()][g];
+            let z = if q < 0 { z.map(|v| v.conj()) } else { z };
+            for r in (q - top).max(-top)..=(q + top).min(top) {
+                let a = &self.a[(top + r - q) as usize];
+                out[(top + r) as usize] += (0..MOTION_VARIABLES)
+                    .map(|k| a[k] * z[k])
+                    .sum::<Complex64>();
+            }
+        }
+        out
+    }
+
+    /// `angles` after the motion of harmonic p ≥ 0 at the point changed from
+    /// `old` to `new` (the terms of q = p and q = −p).
+    fn update(
+        &self,
+        angles: &mut [Complex64],
+        p: usize,
+        old: &[Complex64; MOTION_VARIABLES],
+        new: &[Complex64; MOTION_VARIABLES],
+    ) {
+        let top = (self.a.len() / 2) as isize;
+        let delta: [Complex64; MOTION_VARIABLES] = std::array::from_fn(|k| new[k] - old[k]);
+        let sides: &[isize] = if p == 0 { &[0] } else { &[1, -1] };
+        for &side in sides {
+            let q = side * p as isize;
+            let z = if side < 0 {
+                delta.map(|v| v.conj())
+            } else {
+                delta
+            };
+            for r in (q - top).max(-top)..=(q + top).min(top) {
+                let a = &self.a[(top + r - q) as usize];
+                angles[(top + r) as usize] += (0..MOTION_VARIABLES)
+                    .map(|k| a[k] * z[k])
+                    .sum::<Complex64>();
+            }
+        }
+    }
+
+    /// The change of the loads (two-sided, harmonic p ≥ 0) from the lag of
+    /// the angle harmonics `angles`: Σ_r b_{p−r} (C(k_r) − 1) A_r, less the
+    /// term r = q = p (b₀ (C(k_p) − 1) a₀ · z_p, which the per-harmonic
+    /// unsteady correction of the dynamic stiffness carries); `z_p` the
+    /// motion of harmonic p at the point.
+    fn loads(
+        &self,
+        angles: &[Complex64],
+        p: usize,
+        z_p: &[Complex64; MOTION_VARIABLES],
+    ) -> [Complex64; 4] {
+        let top = (self.a.len() / 2) as isize;
+        let p = p as isize;
+        let mut out = [Complex64::new(0.0, 0.0); 4];
+        for r in (p - top).max(-top)..=(p + top).min(top) {
+            let x = self.d[(top + r) as usize] * angles[(top + r) as usize];
+            for (o, b) in out.iter_mut().zip(&self.b[(top + p - r) as usize]) {
+                *o += b * x;
+            }
+        }
+        if p <= top {
+            let own: Complex64 = (0..MOTION_VARIABLES)
+                .map(|k| self.a[top as usize][k] * z_p[k])
+                .sum::<Complex64>()
+                * self.d[(top + p) as usize];
+            for (o, b) in out.iter_mut().zip(&self.b[top as usize]) {
+                *o -= b * own;
+            }
+        }
+        out
+    }
+
+    /// The change of the excitation (two-sided, harmonic p ≥ 0) from the
+    /// lag of the 3/4-chord angle's harmonics `alpha` of the blade held
+    /// still: Σ_{r ≠ p} b_{p−r} (C(k_r) − 1) α_r (r = p: the per-harmonic
+    /// correction of the excitation).
+    fn excitation(&self, alpha: &[Complex64], p: usize) -> [Complex64; 4] {
+        let top = (self.a.len() / 2) as isize;
+        let p = p as isize;
+        let mut out = [Complex64::new(0.0, 0.0); 4];
+        for r in ((p - top).max(-top)..=(p + top).min(top)).filter(|&r| r != p) {
+            let x = self.d[(top + r) as usize] * alpha[(top + r) as usize];
+            for (o, b) in out.iter_mut().zip(&self.b[(top + p - r) as usize]) {
+                *o += b * x;
+            }
+        }
+        out
+    }
 }
 
 /// A complex Jacobian ∂p_c/∂q_k as its real and imaginary parts, `[k][c]`
@@ -1915,6 +2040,29 @@ impl SplitJacobian {
 /// one harmonic q ≥ 0 of the response at an element's quadrature points
 /// (U_q = Û_q/2 for q > 0; the harmonic −q is the conjugate).
 type ElementMotion = [[Complex64; MOTION_VARIABLES]; GAUSS.len()];
+
+/// The motion of harmonics 0..=n at an element's quadrature points, with
+/// its angle harmonics when the coupling carries the circulation lag
+/// (`angles[g]`, [`LagPoint::angles`]).
+#[derive(Debug, Clone)]
+struct CoupledMotion {
+    motion: Vec<ElementMotion>,
+    angles: Option<Vec<Vec<Complex64>>>,
+}
+
+impl CoupledMotion {
+    /// Replaces the motion of harmonic p, keeping the angles in step.
+    fn set(&mut self, projected: &ProjectedAero, e: usize, p: usize, next: ElementMotion) {
+        if let Some(angles) = &mut self.angles {
+            for (g, point) in projected.quadrature[e].iter().enumerate() {
+                if let Some(lag) = &point.lag {
+                    lag.update(&mut angles[g], p, &self.motion[p][g], &next[g]);
+                }
+            }
+        }
+        self.motion[p] = next;
+    }
+}
 
 /// The dynamic aerodynamic loads of the exact linearisation, projected onto
 /// the beam as the steady loads are: the section model sampled over a
@@ -1966,9 +2114,15 @@ impl ProjectedAero {
         let radii = state.loads.r.clone();
         let fft = HarmonicAnalysis::new(points);
         let grid = azimuth_grid(points);
+        // The circulation lag of the coupling terms needs the angle path of
+        // the Jacobian and the sections' time scales b/w₀ (s).
+        let lag =
+            jacobian_harmonics > 0 && periodic && case.analysis.unsteady != Unsteady::QuasiSteady;
+        let mut time_scale = vec![0.0; radii.len()];
         let sections: Vec<RevolutionSample> = radii
             .iter()
-            .map(|&s| {
+            .zip(time_scale.iter_mut())
+            .map(|(&s, tau)| {
                 let x = reference_of(
                     case,
                     airfoils,
@@ -1980,6 +2134,7 @@ impl ProjectedAero {
                 if x.w <= 1e-9 || air.rho <= 0.0 {
                     return RevolutionSample::zero(harmonics, jacobian_harmonics);
                 }
+                *tau = 0.5 * x.chord / x.w;
                 let af = &airfoils[steady::section_at(case, s, 0.0).4];
                 let mut r = linearisation::sample_revolution(
                     af,
@@ -1990,6 +2145,7 @@ impl ProjectedAero {
                     &grid,
                     harmonics,
                     jacobian_harmonics,
+                    lag,
                 );
                 if !periodic {
                     // An axisymmetric inflow leaves round-off of 1e-17 in
@@ -2037,6 +2193,63 @@ impl ProjectedAero {
                     .collect()
             })
             .collect();
+        // The angle path: per harmonic α, ∂α/∂q_k (5), ∂p_c/∂α (4); a section
+        // without air has none (zero).
+        let no_lag = linearisation::LagSample {
+            alpha: Harmonics {
+                mean: 0.0,
+                amplitudes: vec![Complex64::new(0.0, 0.0); jacobian_harmonics],
+            },
+            alpha_d: std::array::from_fn(|_| Harmonics {
+                mean: 0.0,
+                amplitudes: vec![Complex64::new(0.0, 0.0); jacobian_harmonics],
+            }),
+            load_alpha: std::array::from_fn(|_| Harmonics {
+                mean: 0.0,
+                amplitudes: vec![Complex64::new(0.0, 0.0); jacobian_harmonics],
+            }),
+        };
+        let path = |x: &RevolutionSample, i: usize| -> Harmonics {
+            let l = x.lag.as_ref().unwrap_or(&no_lag);
+            match i {
+                0 => l.alpha.clone(),
+                1..=MOTION_VARIABLES => l.alpha_d[i - 1].clone(),
+                _ => l.load_alpha[i - 1 - MOTION_VARIABLES].clone(),
+            }
+        };
+        let lag_profiles: Vec<Vec<ComplexProfile>> = if lag {
+            let paths: Vec<Vec<Harmonics>> = sections
+                .iter()
+                .map(|x| (0..1 + MOTION_VARIABLES + 4).map(|i| path(x, i)).collect())
+                .collect();
+            (0..=jacobian_harmonics)
+                .map(|h| {
+                    (0..1 + MOTION_VARIABLES + 4)
+                        .map(|i| {
+                            let part = |im: bool| {
+                                let v = paths
+                                    .iter()
+                                    .map(|p| match (h, im) {
+                                        (0, _) => p[i].mean,
+                                        (_, false) => p[i].amplitudes[h - 1].re,
+                                        (_, true) => p[i].amplitudes[h - 1].im,
+                                    })
+                                    .collect();
+                                Profile::new(&radii, v)
+                            };
+                            ComplexProfile {
+                                re: part(false),
+                                im: (h > 0).then(|| part(true)),
+                            }
+                        })
+                        .collect()
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let time_scale = Profile::new(&radii, time_scale);
+        let rotor_omega = inflow.omega;
         let zero = Complex64::new(0.0, 0.0);
         let ns = model.node_s();
         let elements = model.elements();
@@ -2116,10 +2329,60 @@ impl ProjectedAero {
                         })
                         .collect()
                 };
+                let lag_point = lag.then(|| {
+                    let top = jacobian_harmonics as isize;
+                    let one_sided: Vec<Vec<Complex64>> = lag_profiles
+                        .iter()
+                        .map(|hp| hp.iter().map(|p| p.at(&radii, &basis, s)).collect())
+                        .collect();
+                    // Two-sided harmonic m of quantity i.
+                    let two_sided = |i: usize, m: isize| match m.cmp(&0) {
+                        std::cmp::Ordering::Equal => one_sided[0][i],
+                        std::cmp::Ordering::Greater => 0.5 * one_sided[m as usize][i],
+                        std::cmp::Ordering::Less => 0.5 * one_sided[m.unsigned_abs()][i].conj(),
+                    };
+                    let tau = time_scale.at(&radii, &basis, s);
+                    let model_u = case.analysis.unsteady;
+                    let point = LagPoint {
+                        a: (-top..=top)
+                            .map(|m| std::array::from_fn(|k| two_sided(1 + k, m)))
+                            .collect(),
+                        b: (-top..=top)
+                            .map(|m| {
+                                std::array::from_fn(|c| two_sided(1 + MOTION_VARIABLES + c, m))
+                            })
+                            .collect(),
+                        d: (-top..=top)
+                            .map(|r| {
+                                let k = r.unsigned_abs() as f64 * rotor_omega * tau;
+                                let d = model_u.deficiency(k) - 1.0;
+                                if r < 0 {
+                                    d.conj()
+                                } else if r == 0 {
+                                    Complex64::new(0.0, 0.0)
+                                } else {
+                                    d
+                                }
+                            })
+                            .collect(),
+                    };
+                    // The excitation's change from the lag of the angle
+                    // harmonics r ≠ p of the blade held still.
+                    let alpha: Vec<Complex64> = (-top..=top).map(|m| two_sided(0, m)).collect();
+                    for (h, fh) in f.iter_mut().enumerate() {
+                        let e = point.excitation(&alpha, h);
+                        let scale = if h == 0 { jw } else { 2.0 * jw };
+                        for (a, fa) in fh.iter_mut().enumerate() {
+                            *fa += (0..4).map(|c| e[c] * n[c][a]).sum::<Complex64>() * scale;
+                        }
+                    }
+                    point
+                });
                 points.push(QuadraturePoint {
                     n: std::array::from_fn(|r| n[r]),
                     jw,
                     jac,
+                    lag: lag_point,
                 });
             }
             stiffness.push(k);
@@ -2214,7 +2477,17 @@ impl ProjectedAero {
     /// m > 0 and conj(K̂_−m)/2 for m < 0 (the same for C), U_−q = conj U_q,
     /// s_0 = 1, s_p = 2 — evaluated as −∫ Nᵀ (∂p/∂q)_{p−q} q_q ds with the
     /// quadrature of the element matrices.
-    fn periodic_force(&self, e: usize, p: usize, motion: &[ElementMotion]) -> [Complex64; 12] {
+    ///
+    /// With the circulation lag (`angles`: [`Self::lag_angles`] of the same
+    /// motion), the change of the angle path's loads from it is added
+    /// ([`LagPoint::loads`]).
+    fn periodic_force(
+        &self,
+        e: usize,
+        p: usize,
+        motion: &[ElementMotion],
+        angles: Option<&[Vec<Complex64>]>,
+    ) -> [Complex64; 12] {
         let zero = Complex64::new(0.0, 0.0);
         let n = motion.len() as isize - 1;
         let top = self.jacobian_harmonics as isize;
@@ -2222,6 +2495,13 @@ impl ProjectedAero {
         let mut f = [zero; 12];
         for (g, point) in self.quadrature[e].iter().enumerate() {
             let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
+            if let (Some(lag), Some(angles)) = (&point.lag, angles) {
+                let t = lag.loads(&angles[g], p, &motion[p][g]);
+                for c in 0..4 {
+                    re[c] += t[c].re;
+                    im[c] += t[c].im;
+                }
+            }
             for q in (-n..=n).filter(|&q| q != p as isize && (p as isize - q).abs() <= top) {
                 let z = &motion[q.unsigned_abs()][g];
                 let conj = if q < 0 { -1.0 } else { 1.0 };
@@ -2261,7 +2541,7 @@ impl ProjectedAero {
         omega: f64,
     ) -> [Complex64; 12] {
         let motion = self.response_motion(model, e, u, omega);
-        self.element_loads_with(model, e, i, u, motion.as_deref(), omega)
+        self.element_loads_with(model, e, i, u, motion.as_ref(), omega)
     }
 
     /// The motion of the response `u` (harmonics 0..=n) at element e's
@@ -2273,13 +2553,26 @@ impl ProjectedAero {
         e: usize,
         u: &[Vec<Complex64>],
         omega: f64,
-    ) -> Option<Vec<ElementMotion>> {
+    ) -> Option<CoupledMotion> {
         (self.jacobian_harmonics > 0).then(|| {
-            u.iter()
+            let motion: Vec<ElementMotion> = u
+                .iter()
                 .enumerate()
                 .map(|(q, uq)| self.element_motion(model, e, q, uq, omega))
-                .collect()
+                .collect();
+            let angles = self.lag_angles(e, &motion);
+            CoupledMotion { motion, angles }
         })
+    }
+
+    /// The angle harmonics of the motion at element e's quadrature points
+    /// ([`LagPoint::angles`]); `None` without the circulation lag.
+    fn lag_angles(&self, e: usize, motion: &[ElementMotion]) -> Option<Vec<Vec<Complex64>>> {
+        self.quadrature[e]
+            .iter()
+            .enumerate()
+            .map(|(g, point)| point.lag.as_ref().map(|lag| lag.angles(motion, g)))
+            .collect()
     }
 
     /// [`Self::element_loads`] with the motion of [`Self::response_motion`].
@@ -2289,12 +2582,12 @@ impl ProjectedAero {
         e: usize,
         i: usize,
         u: &[Vec<Complex64>],
-        motion: Option<&[ElementMotion]>,
+        motion: Option<&CoupledMotion>,
         omega: f64,
     ) -> [Complex64; 12] {
         let mut g = self.mean_force(model, e, &u[i], i as f64 * omega);
-        if let Some(motion) = motion {
-            let periodic = self.periodic_force(e, i, motion);
+        if let Some(m) = motion {
+            let periodic = self.periodic_force(e, i, &m.motion, m.angles.as_deref());
             g.iter_mut().zip(periodic).for_each(|(a, b)| *a += b);
         }
         std::array::from_fn(|a| self.loads[i][e][a] - g[a])
@@ -2324,15 +2617,10 @@ impl ProjectedAero {
     /// The coupling force of harmonic p from the other harmonics, free DOFs:
     /// s_p Σ_{q≠p} (K_{p−q} + jqΩ C_{p−q}) U_q (see [`Self::periodic_force`]),
     /// from the motion at the quadrature points, `motion[e][q]`.
-    fn coupling(
-        &self,
-        model: &BeamModel,
-        p: usize,
-        motion: &[Vec<ElementMotion>],
-    ) -> Vec<Complex64> {
+    fn coupling(&self, model: &BeamModel, p: usize, motion: &[CoupledMotion]) -> Vec<Complex64> {
         let mut out = vec![Complex64::new(0.0, 0.0); model.dofs()];
         for (e, m) in motion.iter().enumerate() {
-            let g = self.periodic_force(e, p, m);
+            let g = self.periodic_force(e, p, &m.motion, m.angles.as_deref());
             for (a, ia) in model.element_dof_indices(e).iter().enumerate() {
                 if let Some(i) = *ia {
                     out[i] += g[a];
@@ -2354,5 +2642,156 @@ impl ProjectedAero {
     ) -> [Complex64; 12] {
         let g = self.mean_force(model, e, u, omega);
         std::array::from_fn(|a| self.loads[1][e][a] - g[a])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A real periodic signal's two-sided harmonics m ∈ −top..=top, from
+    /// (re, im) of m = 1..=len (m = 0: the real `mean`).
+    fn two_sided(mean: f64, positive: &[(f64, f64)], top: usize) -> Vec<Complex64> {
+        let mut v = vec![Complex64::new(0.0, 0.0); 2 * top + 1];
+        v[top] = Complex64::new(mean, 0.0);
+        for (m, &(re, im)) in positive.iter().enumerate() {
+            v[top + m + 1] = Complex64::new(re, im);
+            v[top - m - 1] = Complex64::new(re, -im);
+        }
+        v
+    }
+
+    /// The value at azimuth ψ of two-sided harmonics `h` (index top + m).
+    fn at(h: &[Complex64], psi: f64) -> Complex64 {
+        let top = (h.len() / 2) as isize;
+        (-top..=top)
+            .map(|m| h[(top + m) as usize] * Complex64::from_polar(1.0, m as f64 * psi))
+            .sum()
+    }
+
+    /// The circulation lag of the coupling against the time domain: the
+    /// angle α(ψ) = a(ψ) · z(ψ) sampled over the revolution, its harmonics
+    /// r multiplied by C(k_r) − 1 (by a discrete Fourier transform), the
+    /// product with b(ψ), and harmonic p of that by a second transform —
+    /// the oracle of [`LagPoint::loads`] (plus the term r = q = p it
+    /// leaves to the per-harmonic correction); and the incremental
+    /// [`LagPoint::update`] against [`LagPoint::angles`] from scratch.
+    #[test]
+    fn the_lagged_coupling_is_the_time_domain_product() {
+        let top = 4;
+        // a and b with harmonics up to 2, the motion up to 2: every product
+        // stays within ±4 (no truncation).
+        let a_k: Vec<Vec<Complex64>> = (0..MOTION_VARIABLES)
+            .map(|k| {
+                let s = 1.0 + k as f64;
+                two_sided(0.3 * s, &[(0.1 * s, -0.05), (0.02, 0.03 * s)], top)
+            })
+            .collect();
+        let b_c: Vec<Vec<Complex64>> = (0..4)
+            .map(|c| {
+                let s = 1.0 - 0.2 * c as f64;
+                two_sided(2.0 * s, &[(0.4, 0.3 * s), (-0.1 * s, 0.05)], top)
+            })
+            .collect();
+        let d = {
+            let mut d = two_sided(
+                0.0,
+                &[(-0.05, -0.08), (-0.15, -0.1), (-0.25, -0.07), (-0.3, -0.05)],
+                top,
+            );
+            d[top] = Complex64::new(0.0, 0.0);
+            d
+        };
+        let lag = LagPoint {
+            a: (0..=2 * top)
+                .map(|i| std::array::from_fn(|k| a_k[k][i]))
+                .collect(),
+            b: (0..=2 * top)
+                .map(|i| std::array::from_fn(|c| b_c[c][i]))
+                .collect(),
+            d: d.clone(),
+        };
+        let zero = [[Complex64::new(0.0, 0.0); MOTION_VARIABLES]; GAUSS.len()];
+        let mut motion = vec![zero; 3];
+        for (q, m) in motion.iter_mut().enumerate() {
+            for (k, z) in m[0].iter_mut().enumerate() {
+                let v = Complex64::new(0.2 + 0.1 * k as f64, -0.3 + 0.05 * q as f64);
+                *z = if q == 0 { Complex64::new(v.re, 0.0) } else { v };
+            }
+        }
+        let angles = lag.angles(&motion, 0);
+        // The time domain: N samples.
+        let samples = 64;
+        let psi: Vec<f64> = (0..samples)
+            .map(|i| std::f64::consts::TAU * i as f64 / samples as f64)
+            .collect();
+        let z_k: Vec<Vec<Complex64>> = (0..MOTION_VARIABLES)
+            .map(|k| {
+                let mut v = vec![Complex64::new(0.0, 0.0); 2 * top + 1];
+                for q in 0..3 {
+                    v[top + q] = motion[q][0][k];
+                    v[top - q] = motion[q][0][k].conj();
+                }
+                v
+            })
+            .collect();
+        let alpha: Vec<f64> = psi
+            .iter()
+            .map(|&p| {
+                (0..MOTION_VARIABLES)
+                    .map(|k| (at(&a_k[k], p) * at(&z_k[k], p)).re)
+                    .sum()
+            })
+            .collect();
+        let harmonic = |signal: &[Complex64], m: isize| -> Complex64 {
+            signal
+                .iter()
+                .zip(&psi)
+                .map(|(v, &p)| v * Complex64::from_polar(1.0, -(m as f64) * p))
+                .sum::<Complex64>()
+                / samples as f64
+        };
+        let alpha_c: Vec<Complex64> = alpha.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+        let t = top as isize;
+        let lagged: Vec<Complex64> = (-t..=t)
+            .map(|r| d[(t + r) as usize] * harmonic(&alpha_c, r))
+            .collect();
+        for r in -t..=t {
+            let direct = harmonic(&alpha_c, r);
+            assert!((direct - angles[(t + r) as usize]).norm() < 1e-12, "A_{r}");
+        }
+        for p in 0..3usize {
+            let own: Complex64 = (0..MOTION_VARIABLES)
+                .map(|k| a_k[k][top] * motion[p][0][k])
+                .sum::<Complex64>()
+                * d[top + p];
+            let got = lag.loads(&angles, p, &motion[p][0]);
+            for c in 0..4 {
+                let load: Vec<Complex64> = psi
+                    .iter()
+                    .map(|&x| at(&b_c[c], x) * at(&lagged, x))
+                    .collect();
+                let expected = harmonic(&load, p as isize) - b_c[c][top] * own;
+                assert!(
+                    (got[c] - expected).norm() < 1e-12,
+                    "p = {p}, c = {c}: {} vs {expected}",
+                    got[c]
+                );
+            }
+        }
+        // The incremental update of harmonic 1 and of the mean.
+        let mut updated = angles.clone();
+        for p in [1usize, 0] {
+            let mut next = motion[p];
+            for (k, z) in next[0].iter_mut().enumerate() {
+                *z += Complex64::new(0.07 * k as f64, if p == 0 { 0.0 } else { 0.11 });
+            }
+            lag.update(&mut updated, p, &motion[p][0], &next[0]);
+            motion[p] = next;
+        }
+        let scratch = lag.angles(&motion, 0);
+        for (x, y) in updated.iter().zip(&scratch) {
+            assert!((x - y).norm() < 1e-13, "{x} vs {y}");
+        }
     }
 }

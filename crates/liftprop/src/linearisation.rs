@@ -154,6 +154,16 @@ pub struct SectionJacobian {
     /// `d[k][c]` = ∂p_c/∂q_k for the motion variables q = (u̇_y, u̇_z (m/s),
     /// θ_x (rad), θ̇_x (rad/s), β (rad)).
     pub d: [[f64; 4]; MOTION_VARIABLES],
+    /// The 3/4-chord angle of attack α (rad): the angle whose circulation
+    /// the unsteady models lag.
+    pub alpha: f64,
+    /// ∂α/∂q_k (per unit of q_k).
+    pub alpha_d: [f64; MOTION_VARIABLES],
+    /// ∂p_c/∂α_eff: the change of the loads with the angle the polars are
+    /// read at (the lagged angle of [`crate::aero::quasi_steady_lagged`]), at
+    /// fixed air speed, inflow angle and flap slope; N/m and N m/m per rad.
+    /// The part of the Jacobian through α is `alpha_d[k]` × this.
+    pub load_alpha: [f64; 4],
 }
 
 /// The full quasi-steady section model ([`crate::aero::quasi_steady`] with
@@ -199,9 +209,23 @@ pub fn section_jacobian(
     let p_n = lift * cp - drag * sp;
     let (sb, cb) = beta.sin_cos();
     let loads = [-(p_n * sb), -(lift * sp) - drag * cp, p_n * cb, m_x];
+    // The same model differentiated in the polars' angle alone.
+    let lift_a = q.v * s.alpha[0] * x.loss;
+    let drag_a = q.v * s.alpha[1];
+    let m_x_a = q.v * s.alpha[2] * x.chord
+        + (lift_a * ca.v - lift.v * sa.v + drag_a * sa.v + drag.v * ca.v) * x.lift_arm();
+    let p_n_a = lift_a * cp.v - drag_a * sp.v;
     SectionJacobian {
         loads: loads.map(|l| l.v),
         d: std::array::from_fn(|k| std::array::from_fn(|c| loads[c].d[k])),
+        alpha: alpha.v,
+        alpha_d: alpha.d,
+        load_alpha: [
+            -p_n_a * sb.v,
+            -lift_a * sp.v - drag_a * cp.v,
+            p_n_a * cb.v,
+            m_x_a,
+        ],
     }
 }
 
@@ -216,6 +240,22 @@ pub struct RevolutionSample {
     /// `jacobian[k][c]`: ∂p_c/∂q_k (see [`SectionJacobian`]) over the
     /// revolution: its mean and harmonics 1..m.
     pub jacobian: [[Harmonics; 4]; MOTION_VARIABLES],
+    /// The factors of the Jacobian's part through the 3/4-chord angle over
+    /// the revolution, for the circulation lag of the periodic coupling
+    /// (`None` unless asked for).
+    pub lag: Option<LagSample>,
+}
+
+/// The angle path of a section's model over the revolution (see
+/// [`SectionJacobian`]): its mean and harmonics 1..m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LagSample {
+    /// The 3/4-chord angle α, rad.
+    pub alpha: Harmonics,
+    /// ∂α/∂q_k.
+    pub alpha_d: [Harmonics; MOTION_VARIABLES],
+    /// ∂p_c/∂α_eff, N/m and N m/m per rad.
+    pub load_alpha: [Harmonics; 4],
 }
 
 impl RevolutionSample {
@@ -228,6 +268,7 @@ impl RevolutionSample {
         RevolutionSample {
             loads: std::array::from_fn(|_| h(harmonics)),
             jacobian: std::array::from_fn(|_| std::array::from_fn(|_| h(jacobian_harmonics))),
+            lag: None,
         }
     }
 }
@@ -237,7 +278,8 @@ impl RevolutionSample {
 /// section model at the azimuths of `fft` (Ψ_k = 2πk/N; `grid` = e^{jΨ_k}),
 /// one FFT per load component for the excitation (harmonics 1..`harmonics`
 /// and the mean shift from the steady loads), and the Jacobian's mean and
-/// harmonics 1..`jacobian_harmonics` (0: the mean alone, no FFT).
+/// harmonics 1..`jacobian_harmonics` (0: the mean alone, no FFT); with
+/// `lag`, also the angle path's factors ([`LagSample`], as many harmonics).
 #[allow(clippy::too_many_arguments)]
 pub fn sample_revolution(
     airfoil: &AirfoilModel,
@@ -248,6 +290,7 @@ pub fn sample_revolution(
     grid: &[Complex64],
     harmonics: usize,
     jacobian_harmonics: usize,
+    lag: bool,
 ) -> RevolutionSample {
     let motion = SectionMotion::steady(x);
     let rest = SectionInflow {
@@ -260,11 +303,16 @@ pub fn sample_revolution(
     let n = grid.len();
     let mut loads = vec![[0.0; 4]; n];
     let mut jac = vec![[[0.0; 4]; MOTION_VARIABLES]; n];
+    // (α, ∂α/∂q, ∂p/∂α) per azimuth when asked for.
+    let mut path = Vec::with_capacity(if lag { n } else { 0 });
     for (k, e) in grid.iter().enumerate() {
         let f = inflow.at_trig(x.r, e.im, e.re);
         let j = section_jacobian(airfoil, air, x, &f, &motion);
         loads[k] = std::array::from_fn(|c| j.loads[c] - steady[c]);
         jac[k] = j.d;
+        if lag {
+            path.push((j.alpha, j.alpha_d, j.load_alpha));
+        }
     }
     let mut column = vec![0.0; n];
     let mut analyse = |f: &dyn Fn(usize) -> f64, count: usize| {
@@ -284,5 +332,14 @@ pub fn sample_revolution(
     let jacobian = std::array::from_fn(|q| {
         std::array::from_fn(|c| analyse(&|k| jac[k][q][c], jacobian_harmonics))
     });
-    RevolutionSample { loads, jacobian }
+    let lag = lag.then(|| LagSample {
+        alpha: analyse(&|k| path[k].0, jacobian_harmonics),
+        alpha_d: std::array::from_fn(|q| analyse(&|k| path[k].1[q], jacobian_harmonics)),
+        load_alpha: std::array::from_fn(|c| analyse(&|k| path[k].2[c], jacobian_harmonics)),
+    });
+    RevolutionSample {
+        loads,
+        jacobian,
+        lag,
+    }
 }

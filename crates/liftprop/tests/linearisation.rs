@@ -156,6 +156,73 @@ fn section_jacobian_matches_finite_differences_of_the_full_model() {
     }
 }
 
+/// The angle path of the section Jacobian (the factors the circulation lag
+/// of the periodic coupling acts through): ∂α/∂q against central finite
+/// differences of the 3/4-chord angle `aero::quasi_steady` reports, and
+/// ∂p/∂α_eff against finite differences of `aero::quasi_steady_lagged`
+/// with the polars read at α + ε (an independent code path: the unsteady
+/// transient's own section model), at every section of the steady loads
+/// and eight azimuths of the example at v∞ = 22 and 40 m/s, moving.
+#[test]
+fn the_angle_path_matches_finite_differences() {
+    for sets in [&[][..], &["operating.v_inf=40"][..]] {
+        let s = setup(example(sets));
+        let air = air(&s.case);
+        let inflow = inflow(&s);
+        let mut checked = 0;
+        for &r in &s.state.loads.r {
+            let x = harmonic::reference_at(&s.case, &s.airfoils, &s.model, &s.state, r);
+            if x.loss < 0.01 {
+                continue;
+            }
+            let af = &s.airfoils[0];
+            for k in 0..8 {
+                let f = inflow.at(r, TAU * k as f64 / 8.0);
+                let mut m = SectionMotion::steady(&x);
+                m.u_y_dot += 0.7;
+                m.u_z_dot -= 1.1;
+                m.twist += 0.004;
+                m.twist_rate -= 0.9;
+                let j = linearisation::section_jacobian(af, &air, &x, &f, &m);
+                let lagged = |m: &SectionMotion, eps: f64| {
+                    aero::quasi_steady_lagged(af, &air, &x, &f, m, Approximations::NONE, |a, _| {
+                        a + eps
+                    })
+                };
+                let at_rest = lagged(&m, 0.0);
+                assert!((j.alpha - at_rest.alpha).abs() <= 1e-14, "r = {r}: α");
+                let h = 1e-6;
+                let (pa, pb) = (lagged(&m, h).vector(), lagged(&m, -h).vector());
+                let fd: [f64; 4] = std::array::from_fn(|c| (pa[c] - pb[c]) / (2.0 * h));
+                let scale = fd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for c in 0..4 {
+                    assert!(
+                        (fd[c] - j.load_alpha[c]).abs() <= 1e-5 * scale,
+                        "{sets:?} r = {r}, Ψ {k}/8: ∂p{c}/∂α = {} vs {}",
+                        j.load_alpha[c],
+                        fd[c]
+                    );
+                }
+                let steps = [1e-4, 1e-4, 1e-6, 1e-3, 1e-6];
+                for q in 0..MOTION_VARIABLES {
+                    let (mut a, mut b) = (m, m);
+                    nudge(&mut a, q, steps[q]);
+                    nudge(&mut b, q, -steps[q]);
+                    let fd = (lagged(&a, 0.0).alpha - lagged(&b, 0.0).alpha) / (2.0 * steps[q]);
+                    let scale = fd.abs().max(j.alpha_d[q].abs()).max(1e-3);
+                    assert!(
+                        (fd - j.alpha_d[q]).abs() <= 1e-5 * scale,
+                        "{sets:?} r = {r}, Ψ {k}/8: ∂α/∂q{q} = {} vs {fd}",
+                        j.alpha_d[q]
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 500, "{checked}");
+    }
+}
+
 /// The exact excitation of a section: the FFT of N samples of the held-
 /// still section model over a revolution against a direct Fourier integral
 /// over 2000 azimuths of `aero::quasi_steady` (no approximations), at 0.4,
@@ -178,7 +245,8 @@ fn exact_excitation_is_the_fourier_analysis_of_the_section_model() {
         for r in [0.4, 0.75, 0.95] {
             let x = harmonic::reference_at(&s.case, &s.airfoils, &s.model, &s.state, r);
             let af = &s.airfoils[0];
-            let sample = linearisation::sample_revolution(af, &air, &x, &inflow, &fft, &grid, 5, 0);
+            let sample =
+                linearisation::sample_revolution(af, &air, &x, &inflow, &fft, &grid, 5, 0, false);
             let m = SectionMotion::steady(&x);
             let rest = SectionInflow {
                 u_t: x.u_t,
@@ -274,57 +342,66 @@ fn projected_root_flap_bending_converges_at_20_elements() {
 /// (external and motion-dependent: the sum of the consistent nodal loads'
 /// translations is ∫ p ds) minus the inertia force vanish, flap and lag
 /// (without structural damping; in the plane of rotation the inertia term
-/// carries ω² + Ω² for the spin softening).
+/// carries ω² + Ω² for the spin softening). With periodic coupling too,
+/// where the aerodynamic force carries the coupling terms and their
+/// circulation lag.
 #[test]
 fn exact_root_loads_balance_aerodynamic_and_inertia_forces() {
-    let s = setup(example(&["structure.damping_ratio=0"]));
-    let r = respond(&s);
-    assert!(r.unsteady.is_some(), "the default unsteady aerodynamics");
-    let p = r.projected.as_ref().unwrap();
-    let omega = s.case.operating.omega;
-    let mut all = vec![
-        r.mean_shift
-            .iter()
-            .map(|&x| Complex64::new(x, 0.0))
-            .collect(),
-    ];
-    all.extend(r.amplitudes.iter().cloned());
-    for (h, u) in r.amplitudes.iter().enumerate().take(3) {
-        let w = (h + 1) as f64 * omega;
-        for comp in [1usize, 2] {
-            let inertial = if comp == 1 {
-                w * w + omega * omega
-            } else {
-                w * w
-            };
-            let mut aero = Complex64::new(0.0, 0.0);
-            let mut inertia = Complex64::new(0.0, 0.0);
-            for e in 0..s.model.elements().len() {
-                let fe = p.element_loads(&s.model, e, h + 1, &all, omega);
-                aero += fe[comp] + fe[6 + comp];
-                // The unsteady aerodynamics' change (the default "jones"),
-                // projected from the sections as well.
-                if let Some(c) = &r.unsteady {
-                    let de = c.element_loads(&s.model, e, h + 1, u);
-                    aero += de[comp] + de[6 + comp];
-                }
-                let map = s.model.element_dof_indices(e);
-                let m = s.model.element_mass(e);
-                for row in [comp, 6 + comp] {
-                    for (b, ib) in map.iter().enumerate() {
-                        if let Some(i) = *ib {
-                            inertia += u[i] * (-inertial * m[row][b]);
+    for coupled in ["false", "true"] {
+        let s = setup(example(&[
+            "structure.damping_ratio=0",
+            &format!("analysis.periodic_coupling={coupled}"),
+        ]));
+        let r = respond(&s);
+        assert_eq!(r.coupling_sweeps > 0, coupled == "true");
+        assert!(r.unsteady.is_some(), "the default unsteady aerodynamics");
+        let p = r.projected.as_ref().unwrap();
+        let omega = s.case.operating.omega;
+        let mut all = vec![
+            r.mean_shift
+                .iter()
+                .map(|&x| Complex64::new(x, 0.0))
+                .collect(),
+        ];
+        all.extend(r.amplitudes.iter().cloned());
+        for (h, u) in r.amplitudes.iter().enumerate().take(3) {
+            let w = (h + 1) as f64 * omega;
+            for comp in [1usize, 2] {
+                let inertial = if comp == 1 {
+                    w * w + omega * omega
+                } else {
+                    w * w
+                };
+                let mut aero = Complex64::new(0.0, 0.0);
+                let mut inertia = Complex64::new(0.0, 0.0);
+                for e in 0..s.model.elements().len() {
+                    let fe = p.element_loads(&s.model, e, h + 1, &all, omega);
+                    aero += fe[comp] + fe[6 + comp];
+                    // The unsteady aerodynamics' change (the default "jones"),
+                    // projected from the sections as well.
+                    if let Some(c) = &r.unsteady {
+                        let de = c.element_loads(&s.model, e, h + 1, u);
+                        aero += de[comp] + de[6 + comp];
+                    }
+                    let map = s.model.element_dof_indices(e);
+                    let m = s.model.element_mass(e);
+                    for row in [comp, 6 + comp] {
+                        for (b, ib) in map.iter().enumerate() {
+                            if let Some(i) = *ib {
+                                inertia += u[i] * (-inertial * m[row][b]);
+                            }
                         }
                     }
                 }
+                let root = r.root[comp].amplitudes[h];
+                let residual = root + aero - inertia;
+                assert!(
+                    residual.norm() < 1e-6 * root.norm().max(aero.norm()),
+                    "coupled {coupled}, harmonic {}, component {comp}: root {root}, aero {aero}, \
+                 inertia {inertia}",
+                    h + 1
+                );
             }
-            let root = r.root[comp].amplitudes[h];
-            let residual = root + aero - inertia;
-            assert!(
-                residual.norm() < 1e-6 * root.norm().max(aero.norm()),
-                "harmonic {}, component {comp}: root {root}, aero {aero}, inertia {inertia}",
-                h + 1
-            );
         }
     }
 }
