@@ -1151,6 +1151,10 @@ fn elastic_impl(
     let mut omega_r = options.relaxation;
     let mut last_du: Option<Vec<f64>> = None;
     let mut history = Anderson::default();
+    // Consecutive relaxed steps at Aitken's floor after which the residual
+    // grew (see the runaway test below), and whether the last step was one.
+    let mut runaway = 0usize;
+    let mut floor_step = false;
     // Another point's secant pairs only with its displacements (a warm
     // start of the same model).
     if let (Some(sec), Some(_)) = (secant, start) {
@@ -1310,17 +1314,54 @@ fn elastic_impl(
             let dd: f64 = diff.iter().map(|x| x * x).sum();
             if dd > 0.0 {
                 let num: f64 = prev.iter().zip(&diff).map(|(a, b)| a * b).sum();
-                omega_r = (-omega_r * num / dd).clamp(0.05, 2.0);
+                omega_r = (-omega_r * num / dd).clamp(AITKEN_FLOOR, 2.0);
             }
+        }
+        // A runaway: the residual grows step after step under relaxed steps
+        // at Aitken's floor — the signature of a fixed-point map with a real
+        // eigenvalue λ > 1 (each step multiplies that error component by
+        // 1 + ω(λ − 1) > 1, and Aitken's factor, −ω/(ρ − 1) < 0 for a
+        // growth ρ, stays clamped). The aerodynamic stiffness then exceeds
+        // the structure's along that direction: static aeroelastic
+        // divergence (the equilibrium, if there is one, is unstable), which
+        // no positive relaxation converges. Stopped with the estimate of λ
+        // rather than iterated to the limit.
+        let grew = last_du.as_ref().is_some_and(|p| norm(&du) > norm(p));
+        // The same direction as the last change: a real λ > 1, not an
+        // oscillation that the floor's relaxation cannot damp (λ < −39).
+        let onward = last_du
+            .as_ref()
+            .is_some_and(|p| du.iter().zip(p).map(|(a, b)| a * b).sum::<f64>() > 0.0);
+        runaway = if grew && onward && floor_step {
+            runaway + 1
+        } else {
+            0
+        };
+        if runaway >= RUNAWAY_STEPS {
+            let growth = norm(&du) / last_du.as_ref().map_or(1.0, |p| norm(p));
+            return Err(ElasticError::Diverged {
+                iterations: it,
+                what: format!(
+                    "the deformation runs away from the equilibrium (tip twist {:.2}°, the \
+                     change growing by {:.4} per relaxed step of {AITKEN_FLOOR}: the aero ⇄ \
+                     structure map has a real eigenvalue ≈ {:.3} > 1, static aeroelastic \
+                     divergence)",
+                    tip_twist.to_degrees(),
+                    growth,
+                    1.0 + (growth - 1.0) / AITKEN_FLOOR,
+                ),
+            });
         }
         // A growing residual: the secant pairs describe the map far from
         // here (a strongly nonlinear start); begin a new history.
-        if last_du.as_ref().is_some_and(|p| norm(&du) > norm(p)) {
+        if grew {
             history.pairs.clear();
             history.carried.clear();
         }
         history.push(state.u.clone(), du.clone());
-        let u: Vec<f64> = match history.step() {
+        let accelerated = history.step();
+        floor_step = accelerated.is_none() && omega_r == AITKEN_FLOOR;
+        let u: Vec<f64> = match accelerated {
             Some(u) => u,
             _ => state
                 .u
@@ -1342,6 +1383,16 @@ fn elastic_impl(
         tolerance: options.tolerance,
     })
 }
+
+/// The smallest Aitken relaxation factor of the aeroelastic iteration.
+const AITKEN_FLOOR: f64 = 0.05;
+
+/// Relaxed steps at [`AITKEN_FLOOR`] with a growing residual, in a row, that
+/// make a runaway (static aeroelastic divergence) an error: a growing
+/// residual at the floor happens only a step or two at a time on the way
+/// into a converging iteration (the torsion-softened blades of
+/// `tests/steady_elastic.rs`).
+const RUNAWAY_STEPS: usize = 8;
 
 /// Anderson acceleration of the aeroelastic fixed point u ↦ G(u) (the
 /// structure's equilibrium under the loads of u; Anderson 1965, in the form

@@ -162,3 +162,39 @@ fn torsional_divergence_is_an_error() {
         other => panic!("expected divergence, got {other:?}"),
     }
 }
+
+/// The blade the OpenMDAO example's optimiser reaches with the defaults
+/// (docs/python.md: chord 76–120 mm, twist 19° at the root to 3–5°
+/// outboard, in the example's cruise): below about 1950 rpm its steady
+/// iteration converges (slowly: the fixed-point map's largest eigenvalue
+/// approaches 1), above it the map's largest real eigenvalue exceeds 1 — the
+/// deformation runs away along the twist at the smallest relaxation, a
+/// static aeroelastic divergence — and the error says so within a few
+/// iterations instead of failing to converge after 100. The harmonic
+/// analysis finds a non-oscillatory unstable damped mode of this blade
+/// already at 1850 rpm (its frozen inflow lacks the stabilising response of
+/// λ₀ to the thrust that the steady iteration has).
+#[test]
+fn the_optimisers_divergent_blade_is_diagnosed() {
+    let blade = [
+        "blade.chord=[0.07577,0.10061,0.11189,0.11651,0.11697,0.10742,0.08987,0.11784,0.12,0.1121]",
+        "blade.twist_deg=[19.384,11.927,10.519,9.545,9.220,8.806,9.964,3.738,3.332,5.192]",
+    ];
+    let at = |rpm: f64| {
+        let mut sets = blade.to_vec();
+        let r = format!("operating.rpm={rpm}");
+        sets.push(&r);
+        solve(&example(&sets))
+    };
+    let slow = at(1850.0).expect("converges below the divergence");
+    assert!(slow.iterations > 20, "{}", slow.iterations);
+    for rpm in [2000.0, 2200.0] {
+        match at(rpm) {
+            Err(ElasticError::Diverged { iterations, what }) => {
+                assert!(iterations < 30, "{rpm} rpm: {iterations}");
+                assert!(what.contains("static aeroelastic divergence"), "{what}");
+            }
+            other => panic!("{rpm} rpm: expected the divergence, got {other:?}"),
+        }
+    }
+}
