@@ -88,7 +88,11 @@ fn nudge(m: &mut SectionMotion, k: usize, v: f64) {
 /// the steady loads, at eight azimuths of the example's inflow, at rest and
 /// in motion; the loads themselves equal the model's to round-off. Includes
 /// a case at v∞ = 40 m/s (μ = 0.19), where the retreating side reaches the
-/// polar's nonlinear range.
+/// polar's nonlinear range. Also the angle path (the factors the
+/// circulation lag of the periodic coupling acts through): ∂α/∂q against
+/// finite differences of the 3/4-chord angle the model reports, ∂p/∂α_eff
+/// against finite differences of `aero::quasi_steady_lagged` with the
+/// polars read at α + ε (the unsteady transient's section model).
 #[test]
 fn section_jacobian_matches_finite_differences_of_the_full_model() {
     for sets in [&[][..], &["operating.v_inf=40"][..]] {
@@ -114,9 +118,36 @@ fn section_jacobian_matches_finite_differences_of_the_full_model() {
                         m.flap_slope += 0.01;
                     }
                     let j = linearisation::section_jacobian(af, &air, &x, &f, &m);
-                    let model = |m: &SectionMotion| {
-                        aero::quasi_steady(af, &air, &x, &f, m, Approximations::NONE).vector()
+                    // The full model with the polars read at α + ε (the
+                    // transient's lagged section model with a shifted lag).
+                    let lagged = |m: &SectionMotion, eps: f64| {
+                        aero::quasi_steady_lagged(
+                            af,
+                            &air,
+                            &x,
+                            &f,
+                            m,
+                            Approximations::NONE,
+                            |a, _| a + eps,
+                        )
                     };
+                    let model = |m: &SectionMotion| lagged(m, 0.0).vector();
+                    // The angle path: ∂p/∂α_eff.
+                    assert!(
+                        (j.alpha - lagged(&m, 0.0).alpha).abs() <= 1e-14,
+                        "r = {r}: α"
+                    );
+                    let (pa, pb) = (lagged(&m, 1e-6).vector(), lagged(&m, -1e-6).vector());
+                    let fd: [f64; 4] = std::array::from_fn(|c| (pa[c] - pb[c]) / 2e-6);
+                    let scale = fd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    for c in 0..4 {
+                        assert!(
+                            (fd[c] - j.load_alpha[c]).abs() <= 1e-5 * scale,
+                            "{sets:?} r = {r}, Ψ {k}/8: ∂p{c}/∂α = {} vs {}",
+                            j.load_alpha[c],
+                            fd[c]
+                        );
+                    }
                     let p = model(&m);
                     for c in 0..4 {
                         let scale = p.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -147,79 +178,20 @@ fn section_jacobian_matches_finite_differences_of_the_full_model() {
                                 fd[c]
                             );
                         }
+                        // The angle path: ∂α/∂q.
+                        let fd = (lagged(&a, 0.0).alpha - lagged(&b, 0.0).alpha) / (2.0 * steps[q]);
+                        let scale = fd.abs().max(j.alpha_d[q].abs()).max(1e-3);
+                        assert!(
+                            (fd - j.alpha_d[q]).abs() <= 1e-5 * scale,
+                            "{sets:?} r = {r}, Ψ {k}/8: ∂α/∂q{q} = {} vs {fd}",
+                            j.alpha_d[q]
+                        );
                         checked += 1;
                     }
                 }
             }
         }
         assert!(checked > 1000, "{checked}");
-    }
-}
-
-/// The angle path of the section Jacobian (the factors the circulation lag
-/// of the periodic coupling acts through): ∂α/∂q against central finite
-/// differences of the 3/4-chord angle `aero::quasi_steady` reports, and
-/// ∂p/∂α_eff against finite differences of `aero::quasi_steady_lagged`
-/// with the polars read at α + ε (an independent code path: the unsteady
-/// transient's own section model), at every section of the steady loads
-/// and eight azimuths of the example at v∞ = 22 and 40 m/s, moving.
-#[test]
-fn the_angle_path_matches_finite_differences() {
-    for sets in [&[][..], &["operating.v_inf=40"][..]] {
-        let s = setup(example(sets));
-        let air = air(&s.case);
-        let inflow = inflow(&s);
-        let mut checked = 0;
-        for &r in &s.state.loads.r {
-            let x = harmonic::reference_at(&s.case, &s.airfoils, &s.model, &s.state, r);
-            if x.loss < 0.01 {
-                continue;
-            }
-            let af = &s.airfoils[0];
-            for k in 0..8 {
-                let f = inflow.at(r, TAU * k as f64 / 8.0);
-                let mut m = SectionMotion::steady(&x);
-                m.u_y_dot += 0.7;
-                m.u_z_dot -= 1.1;
-                m.twist += 0.004;
-                m.twist_rate -= 0.9;
-                let j = linearisation::section_jacobian(af, &air, &x, &f, &m);
-                let lagged = |m: &SectionMotion, eps: f64| {
-                    aero::quasi_steady_lagged(af, &air, &x, &f, m, Approximations::NONE, |a, _| {
-                        a + eps
-                    })
-                };
-                let at_rest = lagged(&m, 0.0);
-                assert!((j.alpha - at_rest.alpha).abs() <= 1e-14, "r = {r}: α");
-                let h = 1e-6;
-                let (pa, pb) = (lagged(&m, h).vector(), lagged(&m, -h).vector());
-                let fd: [f64; 4] = std::array::from_fn(|c| (pa[c] - pb[c]) / (2.0 * h));
-                let scale = fd.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                for c in 0..4 {
-                    assert!(
-                        (fd[c] - j.load_alpha[c]).abs() <= 1e-5 * scale,
-                        "{sets:?} r = {r}, Ψ {k}/8: ∂p{c}/∂α = {} vs {}",
-                        j.load_alpha[c],
-                        fd[c]
-                    );
-                }
-                let steps = [1e-4, 1e-4, 1e-6, 1e-3, 1e-6];
-                for q in 0..MOTION_VARIABLES {
-                    let (mut a, mut b) = (m, m);
-                    nudge(&mut a, q, steps[q]);
-                    nudge(&mut b, q, -steps[q]);
-                    let fd = (lagged(&a, 0.0).alpha - lagged(&b, 0.0).alpha) / (2.0 * steps[q]);
-                    let scale = fd.abs().max(j.alpha_d[q].abs()).max(1e-3);
-                    assert!(
-                        (fd - j.alpha_d[q]).abs() <= 1e-5 * scale,
-                        "{sets:?} r = {r}, Ψ {k}/8: ∂α/∂q{q} = {} vs {fd}",
-                        j.alpha_d[q]
-                    );
-                    checked += 1;
-                }
-            }
-        }
-        assert!(checked > 500, "{checked}");
     }
 }
 
