@@ -1146,7 +1146,7 @@ impl BeamModel {
             for col in 0..8 {
                 let (end, k) = (col / 4, col % 4);
                 // A unit load at one node falling linearly to zero at the other.
-                let f = model.element_distributed_load(e, &|s| {
+                let f = model.element_distributed_load(e, &|_, s| {
                     let t = ((s - sa) / (sb - sa)).clamp(0.0, 1.0);
                     let shape = if end == 0 { 1.0 - t } else { t };
                     std::array::from_fn(|c| if c == k { shape } else { 0.0 })
@@ -1396,15 +1396,7 @@ impl BeamModel {
     /// the element's own shape functions (appendix 7.1) from the free-DOF
     /// vector `u`; clamped to the blade's ends.
     pub fn displacement_at(&self, u: &[f64], s: f64) -> [f64; 6] {
-        let ns = &self.node_s;
-        let last = self.elements.len().saturating_sub(1);
-        let e = ns
-            .windows(2)
-            .position(|w| s <= w[1])
-            .unwrap_or(last)
-            .min(last);
-        let (sa, sb) = (ns[e], ns[e + 1]);
-        let xi = (2.0 * (s - sa) / (sb - sa) - 1.0).clamp(-1.0, 1.0);
+        let (e, xi) = self.element_at(s);
         let el = &self.elements[e];
         let ql = el.to_local(&self.element_vector(e, u));
         let (n, _) = el.shape_at(xi);
@@ -1417,14 +1409,84 @@ impl BeamModel {
         })
     }
 
+    /// The element holding spanwise coordinate s and the element coordinate
+    /// ξ ∈ [−1, 1] of s in it (clamped to the blade).
+    fn element_at(&self, s: f64) -> (usize, f64) {
+        let ns = &self.node_s;
+        let last = self.elements.len().saturating_sub(1);
+        let e = ns
+            .windows(2)
+            .position(|w| s <= w[1])
+            .unwrap_or(last)
+            .min(last);
+        let (sa, sb) = (ns[e], ns[e + 1]);
+        (e, (2.0 * (s - sa) / (sb - sa) - 1.0).clamp(-1.0, 1.0))
+    }
+
+    /// [`Self::displacement_at`] prepared for a fixed s, to evaluate many
+    /// displacement states there (the sections of the transient's loads).
+    pub fn probe(&self, s: f64) -> FieldProbe {
+        let (e, xi) = self.element_at(s);
+        FieldProbe {
+            element: e,
+            shape: self.elements[e].shape_in_blade_frame(xi),
+        }
+    }
+}
+
+/// The displacement field at a fixed spanwise coordinate
+/// ([`BeamModel::probe`]): the element and its shape functions in the blade
+/// frame there, Fᵀ N(ξ) T.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldProbe {
+    element: usize,
+    shape: [[f64; 12]; 6],
+}
+
+impl FieldProbe {
+    /// The displacement (u_x, u_y, u_z, m; θ_x, θ_y, θ_z, rad; blade frame)
+    /// of the free-DOF vector `u` of `model` ([`BeamModel::displacement_at`]
+    /// to round-off: the same product with the element's rotations folded
+    /// into the shape functions).
+    pub fn displacement(&self, model: &BeamModel, u: &[f64]) -> [f64; 6] {
+        let ue = model.element_vector(self.element, u);
+        self.shape
+            .map(|row| row.iter().zip(&ue).map(|(a, b)| a * b).sum())
+    }
+}
+
+impl BeamModel {
     /// Consistent nodal loads F = ∫ Nᵀ p(s) dx of a distributed load given as
     /// a function of the spanwise coordinate s: (p_x, p_y, p_z, m_x), blade
     /// frame, as [`Self::distributed_load_vector`]; integrated with 5-point
     /// Gauss quadrature per element.
     pub fn distributed_load_vector_fn(&self, p: &dyn Fn(f64) -> [f64; 4]) -> Vec<f64> {
+        self.distributed_load_vector_by(&|_, s| p(s))
+    }
+
+    /// The spanwise coordinates s (m) of the quadrature points of
+    /// [`Self::distributed_load_vector_fn`], element by element.
+    pub fn load_points(&self) -> Vec<f64> {
+        (0..self.elements.len())
+            .flat_map(|e| {
+                let (sa, sb) = (self.node_s[e], self.node_s[e + 1]);
+                GAUSS.map(|(xi, _)| sa + 0.5 * (1.0 + xi) * (sb - sa))
+            })
+            .collect()
+    }
+
+    /// [`Self::distributed_load_vector_fn`] of the loads given at the points
+    /// of [`Self::load_points`] (the same arithmetic).
+    pub fn distributed_load_vector_at(&self, loads: &[[f64; 4]]) -> Vec<f64> {
+        self.distributed_load_vector_by(&|g, _| loads[g])
+    }
+
+    /// Consistent nodal loads of the loads `p(g, s)` at quadrature point g
+    /// (of [`Self::load_points`]), coordinate s.
+    fn distributed_load_vector_by(&self, p: &dyn Fn(usize, f64) -> [f64; 4]) -> Vec<f64> {
         let mut f = vec![0.0; self.dofs()];
         for (e, el) in self.elements.iter().enumerate() {
-            let fg = self.element_distributed_load(e, p);
+            let fg = self.element_distributed_load(e, &|g, s| p(GAUSS.len() * e + g, s));
             for (a, ia) in Self::element_dofs(el).iter().enumerate() {
                 if let Some(i) = *ia {
                     f[i] += fg[a];
@@ -1434,14 +1496,15 @@ impl BeamModel {
         f
     }
 
-    /// One element's consistent nodal loads (blade frame).
-    fn element_distributed_load(&self, e: usize, p: &dyn Fn(f64) -> [f64; 4]) -> [f64; 12] {
+    /// One element's consistent nodal loads (blade frame) of the loads
+    /// `p(g, s)` at its quadrature point g, coordinate s.
+    fn element_distributed_load(&self, e: usize, p: &dyn Fn(usize, f64) -> [f64; 4]) -> [f64; 12] {
         let el = &self.elements[e];
         let fr = &el.frame;
         let (sa, sb) = (self.node_s[e], self.node_s[e + 1]);
         let mut fe = [0.0; 12];
-        for (&(xi, w), n) in GAUSS.iter().zip(&self.cache[e].gauss_shapes) {
-            let q = p(sa + 0.5 * (1.0 + xi) * (sb - sa));
+        for (g, (&(xi, w), n)) in GAUSS.iter().zip(&self.cache[e].gauss_shapes).enumerate() {
+            let q = p(g, sa + 0.5 * (1.0 + xi) * (sb - sa));
             let force = [q[0], q[1], q[2]];
             // In the principal frame: forces and the moment vector (m_x, 0, 0).
             let pl = [
@@ -1479,7 +1542,7 @@ impl BeamModel {
         let w2 = omega * omega;
         let kg = self.element_geometric_stiffness(e, stress);
         let ue = self.element_vector(e, u);
-        let fd = self.element_distributed_load(e, p);
+        let fd = self.element_distributed_load(e, &|_, s| p(s));
         std::array::from_fn(|i| {
             let ku: f64 = (0..12)
                 .map(|j| {
@@ -1809,6 +1872,7 @@ pub fn add_into(a: &mut BandMatrix<f64>, b: &BandMatrix<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::Override;
     use approx::assert_relative_eq;
 
     fn uniform_element(ga: f64, le: f64) -> Element {
@@ -2158,6 +2222,42 @@ mod tests {
         let model = BeamModel::from_case(&case);
         let load = model.distributed_load_vector_fn(&|s| [0.0, -40.0 * s, 900.0 * s, 2.0]);
         (model, case.operating.omega, load)
+    }
+
+    /// The prepared field probe against `displacement_at` (the element's
+    /// rotations applied one after the other) on a swept, preconed blade
+    /// (element frames not the blade's), and the loads given at the
+    /// quadrature points against the same loads as a function of s.
+    #[test]
+    fn probes_and_point_loads_match_their_unprepared_forms() {
+        let o: Vec<Override> = [
+            "blade.sweep=[0,0,0,0,0,0,0,0.01,0.03,0.06]",
+            "rotor.precone_deg=3",
+        ]
+        .iter()
+        .map(|x| Override::parse(x).unwrap())
+        .collect();
+        let case = Case::example(&o).unwrap();
+        let model = BeamModel::from_case(&case);
+        let u: Vec<f64> = (0..model.dofs())
+            .map(|i| (0.37 * i as f64).sin() * 1e-2)
+            .collect();
+        let (r0, r1) = (model.node_s()[0], *model.node_s().last().unwrap());
+        for k in 0..=40 {
+            let s = r0 + (r1 - r0) * k as f64 / 40.0;
+            let a = model.displacement_at(&u, s);
+            let b = model.probe(s).displacement(&model, &u);
+            for c in 0..6 {
+                assert_relative_eq!(a[c], b[c], epsilon = 1e-15, max_relative = 1e-12);
+            }
+        }
+        let p = |s: f64| [0.1 * s, -40.0 * s, 900.0 * s * s, 2.0 - s];
+        let at: Vec<[f64; 4]> = model.load_points().iter().map(|&s| p(s)).collect();
+        assert_eq!(at.len(), 5 * model.elements().len());
+        assert_eq!(
+            model.distributed_load_vector_at(&at),
+            model.distributed_load_vector_fn(&p)
+        );
     }
 
     /// K_G(σ) u element by element in the principal frame (the sparse

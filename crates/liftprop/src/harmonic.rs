@@ -48,7 +48,7 @@ use crate::beam::GAUSS;
 use crate::beam::{BeamModel, ElementMatrix, HALF_BANDWIDTH, NODE_DOFS, dof_index};
 use crate::case::{Case, Damping, Linearisation};
 use crate::inflow::{Excitation, HarmonicAnalysis, Harmonics, InflowModel, RotorInflow};
-use crate::interp::{Akima, linear_clamped};
+use crate::interp::{Akima, HermitePoint, linear_clamped};
 use crate::linearisation::{self, MOTION_VARIABLES, RevolutionSample};
 use crate::loads::{self, HubLoads};
 use crate::modal::{Mode, ModeKind};
@@ -1641,21 +1641,13 @@ impl Profile {
         }
     }
 
-    /// The value at `s` with its `basis` ([`Basis::at`]: every profile has
-    /// the knots `radii`, so one search and one basis serve all of them) —
-    /// [`Akima::eval_in`]'s value, the same arithmetic.
-    fn at(&self, radii: &[f64], basis: &Basis, s: f64) -> f64 {
-        let Some(a) = &self.spline else {
-            return linear_clamped(radii, &self.values, s);
-        };
-        let y = &self.values;
-        match *basis {
-            Basis::Below => y[0],
-            Basis::Above => y[y.len() - 1],
-            Basis::Inside { k, h, b } => {
-                let t = a.knot_slopes();
-                b[0] * y[k] + b[1] * (t[k] * h) + b[2] * y[k + 1] + b[3] * (t[k + 1] * h)
-            }
+    /// The value at `s` with its `basis` ([`HermitePoint::at`]: every
+    /// profile has the knots `radii`, so one search and one basis serve all
+    /// of them) — [`Akima::eval`]'s value, the same arithmetic.
+    fn at(&self, radii: &[f64], basis: &HermitePoint, s: f64) -> f64 {
+        match &self.spline {
+            Some(a) => a.value_at(basis),
+            None => linear_clamped(radii, &self.values, s),
         }
     }
 }
@@ -1710,7 +1702,7 @@ pub fn project_unsteady(
             Profile::new(radii, values.iter().map(|z| z.im).collect()),
         )
     };
-    let eval = |p: &(Profile, Profile), b: &Basis, s: f64| {
+    let eval = |p: &(Profile, Profile), b: &HermitePoint, s: f64| {
         Complex64::new(p.0.at(radii, b, s), p.1.at(radii, b, s))
     };
     let ns = model.node_s();
@@ -1765,7 +1757,7 @@ pub fn project_unsteady(
     // The quadrature points, their shape functions and spline bases, shared
     // by the harmonics.
     // (s, weight × Jacobian, shape functions, spline basis) per point.
-    type Point = (f64, f64, [[f64; 12]; 6], Basis);
+    type Point = (f64, f64, [[f64; 12]; 6], HermitePoint);
     let quadrature: Vec<Vec<Point>> = model
         .elements()
         .iter()
@@ -1780,7 +1772,7 @@ pub fn project_unsteady(
                         s,
                         weight * 0.5 * el.length,
                         el.shape_in_blade_frame(xi),
-                        Basis::at(radii, s),
+                        HermitePoint::at(radii, s),
                     )
                 })
                 .collect()
@@ -1834,43 +1826,6 @@ pub fn project_unsteady(
         .collect()
 }
 
-/// Where a point lies among the radial knots, with the cubic Hermite basis
-/// of its piece.
-#[derive(Debug, Clone, Copy)]
-enum Basis {
-    Below,
-    Above,
-    Inside { k: usize, h: f64, b: [f64; 4] },
-}
-
-impl Basis {
-    /// [`Akima::locate`] of a profile on the knots `radii` and the basis
-    /// of [`Akima::eval_in`] at `s`.
-    fn at(radii: &[f64], s: f64) -> Basis {
-        let n = radii.len();
-        if n < 2 || s <= radii[0] {
-            return Basis::Below;
-        }
-        if s >= radii[n - 1] {
-            return Basis::Above;
-        }
-        let k = radii.partition_point(|&x| x <= s).clamp(1, n - 1) - 1;
-        let h = radii[k + 1] - radii[k];
-        let t = (s - radii[k]) / h;
-        let (t2, t3) = (t * t, t * t * t);
-        Basis::Inside {
-            k,
-            h,
-            b: [
-                2.0 * t3 - 3.0 * t2 + 1.0,
-                t3 - 2.0 * t2 + t,
-                -2.0 * t3 + 3.0 * t2,
-                t3 - t2,
-            ],
-        }
-    }
-}
-
 /// A complex profile (re, im); `im` `None` for a real quantity (the means).
 struct ComplexProfile {
     re: Profile,
@@ -1878,7 +1833,7 @@ struct ComplexProfile {
 }
 
 impl ComplexProfile {
-    fn at(&self, radii: &[f64], basis: &Basis, s: f64) -> Complex64 {
+    fn at(&self, radii: &[f64], basis: &HermitePoint, s: f64) -> Complex64 {
         Complex64::new(
             self.re.at(radii, basis, s),
             self.im.as_ref().map_or(0.0, |p| p.at(radii, basis, s)),
@@ -2267,7 +2222,7 @@ impl ProjectedAero {
                 let s = sa + 0.5 * (1.0 + xi) * (sb - sa);
                 let n = el.shape_in_blade_frame(xi);
                 let jw = weight * 0.5 * el.length;
-                let basis = Basis::at(&radii, s);
+                let basis = HermitePoint::at(&radii, s);
                 // The loads (p_x, p_y, p_z, m_x) act on the field rows
                 // u_x, u_y, u_z, θ_x.
                 for (h, fh) in f.iter_mut().enumerate() {

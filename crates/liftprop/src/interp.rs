@@ -201,6 +201,65 @@ impl Akima {
     pub fn eval(&self, x: f64) -> f64 {
         self.eval_with_slope(x).0
     }
+
+    /// The value at a point located once for all interpolants on these
+    /// knots ([`HermitePoint::at`]): [`Self::eval`]'s value, the same
+    /// arithmetic, without the search and the slope.
+    pub fn value_at(&self, p: &HermitePoint) -> f64 {
+        let y = &self.y;
+        match *p {
+            HermitePoint::Below => y[0],
+            HermitePoint::Above => y[y.len() - 1],
+            HermitePoint::Inside { k, h, basis: b } => {
+                let t = &self.t;
+                b[0] * y[k] + b[1] * (t[k] * h) + b[2] * y[k + 1] + b[3] * (t[k + 1] * h)
+            }
+        }
+    }
+}
+
+/// Where a point lies among a set of knots, with the cubic Hermite basis of
+/// its piece: one search and one basis for every interpolant on those knots
+/// evaluated there ([`Akima::value_at`]; the loads of several components,
+/// the profiles of many quantities over the radius).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HermitePoint {
+    /// At or below the first knot (the first value).
+    Below,
+    /// At or above the last knot (the last value).
+    Above,
+    /// In piece k (between knots k and k + 1, of length h) with the basis
+    /// (h₀₀, h₁₀, h₀₁, h₁₁) at its local coordinate.
+    Inside { k: usize, h: f64, basis: [f64; 4] },
+}
+
+impl HermitePoint {
+    /// [`Akima::locate`] of `x` on `knots` (strictly increasing) and the
+    /// basis of [`Akima::eval_in`] there.
+    pub fn at(knots: &[f64], x: f64) -> HermitePoint {
+        let n = knots.len();
+        if n < 2 || x <= knots[0] {
+            return HermitePoint::Below;
+        }
+        if x >= knots[n - 1] {
+            return HermitePoint::Above;
+        }
+        let k = knots.partition_point(|&xi| xi <= x).clamp(1, n - 1) - 1;
+        let h = knots[k + 1] - knots[k];
+        let s = (x - knots[k]) / h;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        HermitePoint::Inside {
+            k,
+            h,
+            basis: [
+                2.0 * s3 - 3.0 * s2 + 1.0,
+                s3 - 2.0 * s2 + s,
+                -2.0 * s3 + 3.0 * s2,
+                s3 - s2,
+            ],
+        }
+    }
 }
 
 /// A root of `f` in [a, b] by Brent's method (Brent 1973, *Algorithms for
@@ -288,6 +347,21 @@ pub fn brent(
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The value at a located point equals `eval` bit for bit, inside,
+    /// on the knots and outside.
+    #[test]
+    fn located_values_are_evals() {
+        let x = [0.0, 0.4, 1.1, 1.5, 2.7];
+        let a = Akima::new(&x, &[1.0, -0.3, 2.2, 2.0, 5.0]).unwrap();
+        let b = Akima::new(&x, &[0.0, 1.0, 0.5, -1.0, 0.25]).unwrap();
+        for k in -3..=30 {
+            let s = 0.1 * k as f64;
+            let p = HermitePoint::at(&x, s);
+            assert_eq!(a.value_at(&p), a.eval(s), "{s}");
+            assert_eq!(b.value_at(&p), b.eval(s), "{s}");
+        }
+    }
 
     #[test]
     fn linear_interpolation_and_clamping() {

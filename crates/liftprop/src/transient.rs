@@ -41,11 +41,11 @@
 use crate::aero::{self, Approximations, SectionMotion, SectionReference};
 use crate::airfoil::AirfoilModel;
 use crate::banded::{BandMatrix, SingularMatrix};
-use crate::beam::{BeamModel, dof_index};
+use crate::beam::{BeamModel, FieldProbe, dof_index};
 use crate::case::Case;
 use crate::harmonic::{self, Rayleigh};
 use crate::inflow::{Excitation, HarmonicAnalysis, Harmonics, RotorInflow, SectionInflow};
-use crate::interp::Akima;
+use crate::interp::{Akima, HermitePoint};
 use crate::modal::Mode;
 use crate::steady::{self, SteadyElastic};
 use crate::unsteady::{self, JONES, Unsteady};
@@ -357,6 +357,7 @@ fn node_aero<'a>(
 #[allow(clippy::too_many_arguments)]
 fn section_load_change(
     nodes: &[NodeAero],
+    probes: &[FieldProbe],
     model: &BeamModel,
     air: &aero::Air,
     inflow: &RotorInflow,
@@ -380,9 +381,9 @@ fn section_load_change(
             // references carry the steady twist and flap slope as the steady
             // loads do (linear between the nodes), the shape functions
             // interpolate the motion.
-            let at = model.displacement_at(u, x.r);
+            let at = probes[i].displacement(model, u);
             let d: [f64; 6] = std::array::from_fn(|k| at[k] - n.field[k]);
-            let dv = model.displacement_at(v, x.r);
+            let dv = probes[i].displacement(model, v);
             let full = inflow.at_trig(x.r, sp, cp);
             let f = SectionInflow {
                 u_t: x.u_t + ramp * (full.u_t - x.u_t),
@@ -429,8 +430,13 @@ impl<'a> SectionSplines<'a> {
     }
 
     fn at(&self, s: f64) -> [f64; 4] {
+        self.at_point(&HermitePoint::at(self.radii, s), s)
+    }
+
+    /// The loads at `s`, located on the radii as `point`.
+    fn at_point(&self, point: &HermitePoint, s: f64) -> [f64; 4] {
         std::array::from_fn(|c| match &self.splines[c] {
-            Some(a) => a.eval(s),
+            Some(a) => a.value_at(point),
             None => {
                 let v: Vec<f64> = self.values.iter().map(|p| p[c]).collect();
                 crate::interp::linear_clamped(self.radii, &v, s)
@@ -640,6 +646,17 @@ pub fn solve(
             .collect(),
     };
     let projection = options.projection;
+    // The field at the sections and the sections at the quadrature points of
+    // the load projection, located once.
+    let probes: Vec<FieldProbe> = section_nodes
+        .iter()
+        .map(|x| model.probe(x.reference.r))
+        .collect();
+    let load_points = model.load_points();
+    let load_bases: Vec<HermitePoint> = load_points
+        .iter()
+        .map(|&s| HermitePoint::at(&radii, s))
+        .collect();
 
     // The aerodynamic states of the load points (`analysis.unsteady`).
     let lagged = options.unsteady != Unsteady::QuasiSteady;
@@ -802,6 +819,7 @@ pub fn solve(
             LoadProjection::Sections => {
                 let dp = section_load_change(
                     &section_nodes,
+                    &probes,
                     model,
                     &air,
                     &inflow,
@@ -813,7 +831,12 @@ pub fn solve(
                     circulatory,
                 );
                 let splines = SectionSplines::new(&radii, dp);
-                model.distributed_load_vector_fn(&|s| splines.at(s))
+                let at: Vec<[f64; 4]> = load_points
+                    .iter()
+                    .zip(&load_bases)
+                    .map(|(&s, b)| splines.at_point(b, s))
+                    .collect();
+                model.distributed_load_vector_at(&at)
             }
         };
         f_steady.iter().zip(&f).map(|(a, b)| a + b).collect()
@@ -926,6 +949,7 @@ pub fn solve(
             LoadProjection::Sections => {
                 let dp = section_load_change(
                     &section_nodes,
+                    &probes,
                     model,
                     &air,
                     &inflow,
