@@ -881,6 +881,19 @@ pub fn response(
     modes: &[Mode],
     options: HarmonicOptions,
 ) -> Result<Amplitudes, HarmonicError> {
+    response_with(Balance::Auto, case, airfoils, model, state, modes, options)
+}
+
+/// [`response`] with the harmonic balance solved as `balance` says.
+fn response_with(
+    balance: Balance,
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    modes: &[Mode],
+    options: HarmonicOptions,
+) -> Result<Amplitudes, HarmonicError> {
     let op = &case.operating;
     let rot = &case.rotor;
     let omega = op.omega;
@@ -894,7 +907,7 @@ pub fn response(
     let rayleigh = Rayleigh::from_case(case.structure.damping, modes)?;
     if options.linearisation == Linearisation::Exact {
         return exact_response(
-            case, airfoils, model, state, references, rayleigh, n, points, options,
+            balance, case, airfoils, model, state, references, rayleigh, n, points, options,
         );
     }
     let derivatives = node_derivatives(&references, rho);
@@ -966,6 +979,7 @@ pub fn response(
 /// mean shift (0P) solved with K_std + K_AE.
 #[allow(clippy::too_many_arguments)]
 fn exact_response(
+    balance: Balance,
     case: &Case,
     airfoils: &[AirfoilModel],
     model: &BeamModel,
@@ -1063,6 +1077,7 @@ fn exact_response(
             &mut all,
             omega,
             unsteady.as_ref(),
+            balance,
         )?;
         amplitudes = all.split_off(1);
         mean_shift = all[0].iter().map(|z| z.re).collect();
@@ -1086,13 +1101,37 @@ fn exact_response(
     })
 }
 
+/// How the harmonic balance is solved: block Gauss–Seidel with the Krylov
+/// method as the fallback, or the Krylov method alone (to check one
+/// against the other).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Balance {
+    Auto,
+    #[cfg_attr(not(test), allow(dead_code))]
+    Krylov,
+}
+
+/// Restart length of the Krylov fallback (GMRES(m)).
+const KRYLOV_RESTART: usize = 30;
+
+/// Largest number of operator applications of the Krylov fallback.
+const KRYLOV_ITERATIONS: usize = 300;
+
 /// The harmonic balance of the periodic coupling (docs/harmonic.md): for
 /// p = 0..n, K_dyn(pΩ) Û_p = F̂_p − s_p Σ_{q≠p} (K_{p−q} + jqΩ C_{p−q}) U_q
-/// (two-sided coefficients, U_−q = conj U_q, s_0 = 1, s_p = 2), by block
+/// (two-sided coefficients, U_−q = conj U_q, s_0 = 1, s_p = 2; with an
+/// unsteady model also the circulation lag of the coupling terms), by block
 /// Gauss–Seidel sweeps over p with the per-harmonic LU factorisations
 /// computed once, from the uncoupled solution `u` (harmonics 0..=n, updated
 /// in place). Converged when a sweep changes no amplitude by more than
-/// [`COUPLING_TOLERANCE`] of the largest; returns the sweeps done.
+/// [`COUPLING_TOLERANCE`] of the largest. Where the sweeps do not converge
+/// (a change that grows three sweeps in a row, or [`COUPLING_SWEEPS`]
+/// sweeps), the same system preconditioned by the diagonal blocks,
+/// U + D⁻¹ G(U) = D⁻¹ F, is solved by restarted GMRES from the uncoupled
+/// solution, converged at a residual of [`COUPLING_TOLERANCE`] of the
+/// right-hand side's. Returns the operator applications done (sweeps, then
+/// GMRES iterations).
+#[allow(clippy::too_many_arguments)]
 fn harmonic_balance(
     system: &DynamicSystem,
     projected: &ProjectedAero,
@@ -1101,6 +1140,7 @@ fn harmonic_balance(
     u: &mut [Vec<Complex64>],
     omega: f64,
     unsteady: Option<&HarmonicCorrection>,
+    balance: Balance,
 ) -> Result<usize, HarmonicError> {
     let n = u.len() - 1;
     let factors = (0..=n)
@@ -1111,11 +1151,28 @@ fn harmonic_balance(
             system.factor_corrected(p as f64 * omega, correction.as_ref())
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let norm = |v: &[Complex64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    // The motion of each harmonic at the quadrature points, renewed with
-    // the harmonic.
-    let elements = projected.stiffness.len();
-    let mut motion: Vec<CoupledMotion> = (0..elements)
+    let uncoupled = u.to_vec();
+    let sweeps = match balance {
+        Balance::Auto => match gauss_seidel(&factors, projected, model, external, u, omega) {
+            Ok(sweeps) => return Ok(sweeps),
+            Err(sweeps) => sweeps,
+        },
+        Balance::Krylov => 0,
+    };
+    u.clone_from_slice(&uncoupled);
+    let iterations = krylov(&factors, projected, model, external, u, omega)?;
+    Ok(sweeps + iterations)
+}
+
+/// The motion of the response `u` (harmonics 0..=n) at every element's
+/// quadrature points, with its angle harmonics.
+fn all_motion(
+    projected: &ProjectedAero,
+    model: &BeamModel,
+    u: &[Vec<Complex64>],
+    omega: f64,
+) -> Vec<CoupledMotion> {
+    (0..projected.stiffness.len())
         .map(|e| {
             let motion: Vec<ElementMotion> = u
                 .iter()
@@ -1125,8 +1182,25 @@ fn harmonic_balance(
             let angles = projected.lag_angles(e, &motion);
             CoupledMotion { motion, angles }
         })
-        .collect();
-    let mut change = f64::INFINITY;
+        .collect()
+}
+
+/// The block Gauss–Seidel sweeps of [`harmonic_balance`]: `Ok(sweeps)`
+/// when converged, `Err(sweeps)` when they diverge or run out.
+fn gauss_seidel(
+    factors: &[FactoredDynamic<'_>],
+    projected: &ProjectedAero,
+    model: &BeamModel,
+    external: &[Vec<Complex64>],
+    u: &mut [Vec<Complex64>],
+    omega: f64,
+) -> Result<usize, usize> {
+    let n = u.len() - 1;
+    let norm = |v: &[Complex64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    // The motion of each harmonic at the quadrature points, renewed with
+    // the harmonic.
+    let mut motion = all_motion(projected, model, u, omega);
+    let (mut last, mut growing) = (f64::INFINITY, 0);
     for sweep in 1..=COUPLING_SWEEPS {
         let mut largest_change = 0.0f64;
         for p in 0..=n {
@@ -1160,7 +1234,7 @@ fn harmonic_balance(
             }
         }
         let largest = u.iter().map(|v| norm(v)).fold(0.0f64, f64::max);
-        change = if largest > 0.0 {
+        let change = if largest > 0.0 {
             largest_change / largest
         } else {
             0.0
@@ -1168,13 +1242,145 @@ fn harmonic_balance(
         if change <= COUPLING_TOLERANCE {
             return Ok(sweep);
         }
+        growing = if change > last { growing + 1 } else { 0 };
+        if growing >= 3 || !change.is_finite() {
+            return Err(sweep);
+        }
+        last = change;
     }
-    Err(HarmonicError::CouplingNotConverged {
-        harmonics: n,
-        sweeps: COUPLING_SWEEPS,
-        change,
-        tolerance: COUPLING_TOLERANCE,
-    })
+    Err(COUPLING_SWEEPS)
+}
+
+/// GMRES(m) (Saad & Schultz, SIAM J. Sci. Stat. Comput. 7, 1986) on the
+/// harmonic balance preconditioned by its diagonal blocks, U + D⁻¹ G(U) =
+/// D⁻¹ F, from the uncoupled solution D⁻¹ F; the result in `u`. The
+/// coupling G is only real-linear (U_−q = conj U_q), so the unknowns are
+/// the real and imaginary parts. Returns the iterations (operator
+/// applications).
+fn krylov(
+    factors: &[FactoredDynamic<'_>],
+    projected: &ProjectedAero,
+    model: &BeamModel,
+    external: &[Vec<Complex64>],
+    u: &mut [Vec<Complex64>],
+    omega: f64,
+) -> Result<usize, HarmonicError> {
+    let n = u.len() - 1;
+    let dofs = u[0].len();
+    let flatten = |v: &[Vec<Complex64>]| -> Vec<f64> {
+        v.iter()
+            .flat_map(|h| h.iter().flat_map(|z| [z.re, z.im]))
+            .collect()
+    };
+    let unflatten = |x: &[f64]| -> Vec<Vec<Complex64>> {
+        x.chunks(2 * dofs)
+            .map(|h| h.chunks(2).map(|z| Complex64::new(z[0], z[1])).collect())
+            .collect()
+    };
+    let apply = |x: &[f64]| -> Vec<f64> {
+        let v = unflatten(x);
+        let motion = all_motion(projected, model, &v, omega);
+        let out: Vec<Vec<Complex64>> = (0..=n)
+            .map(|p| {
+                let g = factors[p].solve(&projected.coupling(model, p, &motion));
+                v[p].iter().zip(&g).map(|(a, b)| a + b).collect()
+            })
+            .collect();
+        flatten(&out)
+    };
+    let uncoupled: Vec<Vec<Complex64>> = factors
+        .iter()
+        .zip(external)
+        .map(|(f, load)| f.solve(load))
+        .collect();
+    let b = flatten(&uncoupled);
+    let mut x = b.clone();
+    let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(p, q)| p * q).sum::<f64>();
+    let b_norm = dot(&b, &b).sqrt();
+    if b_norm == 0.0 {
+        return Ok(0);
+    }
+    let target = COUPLING_TOLERANCE * b_norm;
+    let mut iterations = 0;
+    let mut residual;
+    loop {
+        let ax = apply(&x);
+        iterations += 1;
+        let r: Vec<f64> = b.iter().zip(&ax).map(|(p, q)| p - q).collect();
+        let beta = dot(&r, &r).sqrt();
+        residual = beta;
+        if beta <= target || iterations >= KRYLOV_ITERATIONS {
+            break;
+        }
+        let m = KRYLOV_RESTART;
+        let mut v: Vec<Vec<f64>> = vec![r.iter().map(|a| a / beta).collect()];
+        let mut h = vec![vec![0.0; m]; m + 1];
+        let (mut cs, mut sn) = (vec![0.0; m], vec![0.0; m]);
+        let mut g = vec![0.0; m + 1];
+        g[0] = beta;
+        let mut k = 0;
+        while k < m && iterations < KRYLOV_ITERATIONS {
+            let mut w = apply(&v[k]);
+            iterations += 1;
+            // Modified Gram–Schmidt.
+            for (i, vi) in v.iter().enumerate() {
+                let hik = dot(&w, vi);
+                h[i][k] = hik;
+                w.iter_mut().zip(vi).for_each(|(a, c)| *a -= hik * c);
+            }
+            let wn = dot(&w, &w).sqrt();
+            h[k + 1][k] = wn;
+            // The previous rotations on the new column, then its own.
+            for i in 0..k {
+                let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
+                h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
+                h[i][k] = t;
+            }
+            let d = h[k][k].hypot(h[k + 1][k]);
+            (cs[k], sn[k]) = if d > 0.0 {
+                (h[k][k] / d, h[k + 1][k] / d)
+            } else {
+                (1.0, 0.0)
+            };
+            h[k][k] = d;
+            h[k + 1][k] = 0.0;
+            g[k + 1] = -sn[k] * g[k];
+            g[k] *= cs[k];
+            k += 1;
+            residual = g[k].abs();
+            if residual <= target || wn == 0.0 {
+                break;
+            }
+            v.push(w.iter().map(|a| a / wn).collect());
+        }
+        // x += V y with H y = g (upper triangular, k × k).
+        let mut y = vec![0.0; k];
+        for i in (0..k).rev() {
+            let s: f64 = (i + 1..k).map(|j| h[i][j] * y[j]).sum();
+            y[i] = (g[i] - s) / h[i][i];
+        }
+        for (yi, vi) in y.iter().zip(&v) {
+            x.iter_mut().zip(vi).for_each(|(a, c)| *a += yi * c);
+        }
+        if !x.iter().all(|a| a.is_finite()) {
+            break;
+        }
+    }
+    if residual > target || !x.iter().all(|a| a.is_finite()) {
+        return Err(HarmonicError::CouplingNotConverged {
+            harmonics: n,
+            sweeps: iterations,
+            change: residual / b_norm,
+            tolerance: COUPLING_TOLERANCE,
+        });
+    }
+    let mut solution = unflatten(&x);
+    // The mean is real.
+    solution[0].iter_mut().for_each(|z| z.im = 0.0);
+    for (a, b) in u.iter_mut().zip(solution) {
+        *a = b;
+    }
+    Ok(iterations)
 }
 
 /// The results of [`solve`] from the amplitudes of [`response`]: response
@@ -2622,6 +2828,60 @@ mod tests {
         (-top..=top)
             .map(|m| h[(top + m) as usize] * Complex64::from_polar(1.0, m as f64 * psi))
             .sum()
+    }
+
+    /// The Krylov fallback of the harmonic balance (GMRES on the system
+    /// preconditioned by its diagonal blocks) against the block Gauss–Seidel
+    /// sweeps, two independent solutions of the same equations: the
+    /// example with the defaults and periodic coupling at 22 and 40 m/s
+    /// (μ = 0.10, 0.19), every amplitude and the mean shift to 1e-8 of the
+    /// largest.
+    #[test]
+    fn krylov_and_gauss_seidel_solve_the_same_harmonic_balance() {
+        for v in ["22", "40"] {
+            let o: Vec<crate::case::Override> = [
+                format!("operating.v_inf={v}"),
+                "analysis.periodic_coupling=true".to_string(),
+            ]
+            .iter()
+            .map(|x| crate::case::Override::parse(x).unwrap())
+            .collect();
+            let case = Case::example(&o).unwrap();
+            let airfoils = crate::airfoil::load(&case).unwrap();
+            let model = BeamModel::from_case(&case);
+            let state = steady::elastic(&case, &airfoils, &model, Default::default()).unwrap();
+            let modes = crate::modal::natural_modes_about(&model, state.structure.clone(), 10)
+                .unwrap()
+                .modes;
+            let options = HarmonicOptions::from_case(&case);
+            let solve = |b: Balance| {
+                response_with(b, &case, &airfoils, &model, &state, &modes, options).unwrap()
+            };
+            let (gs, kr) = (solve(Balance::Auto), solve(Balance::Krylov));
+            assert!(gs.coupling_sweeps > 0 && kr.coupling_sweeps > 0);
+            println!(
+                "v = {v}: {} sweeps, {} GMRES iterations",
+                gs.coupling_sweeps, kr.coupling_sweeps
+            );
+            let largest = gs
+                .amplitudes
+                .iter()
+                .flatten()
+                .map(|z| z.norm())
+                .fold(0.0f64, f64::max);
+            for (a, b) in gs
+                .amplitudes
+                .iter()
+                .flatten()
+                .zip(kr.amplitudes.iter().flatten())
+            {
+                assert!((a - b).norm() <= 1e-8 * largest, "v = {v}: {a} vs {b}");
+            }
+            let mean = gs.mean_shift.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (a, b) in gs.mean_shift.iter().zip(&kr.mean_shift) {
+                assert!((a - b).abs() <= 1e-8 * mean, "v = {v}: mean {a} vs {b}");
+            }
+        }
     }
 
     /// The circulation lag of the coupling against the time domain: the
