@@ -475,26 +475,35 @@ fn chord_inflow(
     None
 }
 
-/// dg/dλ of the residual g(λ) = λ − c_T(λ)/(2√(μ² + (μ_z + λ)²)) of (28) at
-/// the λ₀ of a solution `aero` of the geometry (forward difference: one
-/// blade element evaluation; g is smooth and nearly linear in λ).
-fn inflow_slope(
-    case: &Case,
-    geometry: &[Geometry],
-    airfoils: &[AirfoilModel],
-    aero: &SteadyAero,
-) -> f64 {
-    let op = &case.operating;
-    let tip = op.omega * case.rotor.radius;
-    let norm = op.rho * std::f64::consts::PI * case.rotor.radius.powi(2) * tip * tip;
-    let g = |l: f64| {
-        let ct = evaluate(case, geometry, airfoils, l).thrust / norm;
-        l - ct / (2.0 * (aero.mu * aero.mu + (aero.mu_z + l) * (aero.mu_z + l)).sqrt())
-    };
-    let l = aero.lambda0;
-    let g0 = l - aero.ct / (2.0 * (aero.mu * aero.mu + (aero.mu_z + l) * (aero.mu_z + l)).sqrt());
-    let h = 1e-5 * l.abs().max(1e-6);
-    (g(l + h) - g0) / h
+/// The uniform inflow equation (28) of a case's operating point: the
+/// residual g(λ) = λ − c_T/(2√(μ² + (μ_z + λ)²)) for a blade-element thrust.
+#[derive(Debug, Clone, Copy)]
+struct InflowEquation {
+    /// Advance ratio μ (14).
+    mu: f64,
+    /// Axial advance ratio μ_z (24).
+    mu_z: f64,
+    /// T / c_T = ρ π R² (Ω R)², N.
+    norm: f64,
+}
+
+impl InflowEquation {
+    fn of(case: &Case) -> InflowEquation {
+        let (op, rot) = (&case.operating, &case.rotor);
+        let tip_speed = op.omega * rot.radius;
+        InflowEquation {
+            mu: inflow::advance_ratio(op.v_inf, op.alpha_h, op.omega, rot.radius).unwrap_or(0.0),
+            mu_z: inflow::axial_advance_ratio(op.v_inf, op.alpha_h, op.omega, rot.radius)
+                .unwrap_or(0.0),
+            norm: op.rho * std::f64::consts::PI * rot.radius * rot.radius * tip_speed * tip_speed,
+        }
+    }
+
+    /// g(λ) for the rotor thrust `thrust` (N) at λ.
+    fn residual(&self, l: f64, thrust: f64) -> f64 {
+        let (mu, mu_z) = (self.mu, self.mu_z);
+        l - thrust / self.norm / (2.0 * (mu * mu + (mu_z + l) * (mu_z + l)).sqrt())
+    }
 }
 
 /// How the uniform inflow λ₀ of a blade element solution is found.
@@ -582,18 +591,20 @@ fn solve_inflow_from(
         (ev, lambda0, 0)
     } else if op.rho == 0.0 {
         (evaluate(case, &geometry, airfoils, 0.0), 0.0, 0)
-    } else if let (Some((ev, l, it)), SteadyInflow::Uniform) = (
-        chord_inflow(
-            case,
-            &geometry,
-            airfoils,
-            inflow_mode,
-            norm,
-            (mu, mu_z),
-            first,
-        ),
-        case.analysis.steady_inflow,
-    ) {
+    } else if let Some((ev, l, it)) = (case.analysis.steady_inflow == SteadyInflow::Uniform)
+        .then(|| {
+            chord_inflow(
+                case,
+                &geometry,
+                airfoils,
+                inflow_mode,
+                norm,
+                (mu, mu_z),
+                first,
+            )
+        })
+        .flatten()
+    {
         (ev, l, it)
     } else if case.analysis.steady_inflow == SteadyInflow::Bemt {
         let (u_p, it) = bemt_inflow(case, &geometry, airfoils)?;
@@ -663,6 +674,29 @@ fn solve_inflow_from(
         };
         (evaluate(case, &geometry, airfoils, l), l, it)
     };
+    let aero = assemble(case, &geometry, airfoils, &ev, lambda0, iterations, details);
+    Ok((aero, ev))
+}
+
+/// The steady solution of an evaluation `ev` of `geometry` at the inflow
+/// `lambda0` (`iterations`: what the λ₀ solve took; `details`: as in
+/// [`solve`]).
+fn assemble(
+    case: &Case,
+    geometry: &[Geometry],
+    airfoils: &[AirfoilModel],
+    ev: &Evaluation,
+    lambda0: f64,
+    iterations: usize,
+    details: bool,
+) -> SteadyAero {
+    let op = &case.operating;
+    let rot = &case.rotor;
+    let tip_speed = op.omega * rot.radius;
+    let mu = inflow::advance_ratio(op.v_inf, op.alpha_h, op.omega, rot.radius).unwrap_or(0.0);
+    let mu_z =
+        inflow::axial_advance_ratio(op.v_inf, op.alpha_h, op.omega, rot.radius).unwrap_or(0.0);
+    let norm = op.rho * std::f64::consts::PI * rot.radius * rot.radius * tip_speed * tip_speed;
     let power = ev.torque * op.omega;
     let (ct, cp) = if norm > 0.0 {
         (ev.thrust / norm, power / (norm * tip_speed))
@@ -746,28 +780,25 @@ fn solve_inflow_from(
     let propulsive_efficiency =
         (mu.abs() < 1e-12 && op.v_inf > 0.0 && op.alpha_h.sin() > 0.0 && power > 0.0)
             .then(|| ev.thrust * op.v_inf * op.alpha_h.sin() / power);
-    Ok((
-        SteadyAero {
-            thrust: ev.thrust,
-            torque: ev.torque,
-            power,
-            ct,
-            cp,
-            lambda0,
-            mu,
-            mu_z,
-            figure_of_merit,
-            propulsive_efficiency,
-            iterations,
-            inflow_model: match case.analysis.steady_inflow {
-                SteadyInflow::Uniform => "uniform",
-                SteadyInflow::Bemt => "bemt",
-            },
-            sections,
-            warnings,
+    SteadyAero {
+        thrust: ev.thrust,
+        torque: ev.torque,
+        power,
+        ct,
+        cp,
+        lambda0,
+        mu,
+        mu_z,
+        figure_of_merit,
+        propulsive_efficiency,
+        iterations,
+        inflow_model: match case.analysis.steady_inflow {
+            SteadyInflow::Uniform => "uniform",
+            SteadyInflow::Bemt => "bemt",
         },
-        ev,
-    ))
+        sections,
+        warnings,
+    }
 }
 
 /// Settings of the aeroelastic iteration.
@@ -848,6 +879,10 @@ pub struct SteadyElastic {
 pub struct Secant {
     /// (Δu, Δf), newest first.
     pairs: Vec<(Vec<f64>, Vec<f64>)>,
+    /// The coupled λ₀ iteration's slope g′ of (28)'s residual, the load
+    /// vector's derivative ∂F/∂λ₀ and the thrust's ∂T/∂λ₀ (uniform inflow),
+    /// to start the next point's iteration with a coupled step.
+    inflow: Option<(f64, Vec<f64>, f64)>,
 }
 
 /// Why the aeroelastic equilibrium failed (besides the aerodynamic errors).
@@ -895,11 +930,16 @@ pub fn flap_slope(case: &Case, model: &crate::beam::BeamModel, u: &[f64], s: f64
 /// Linear interpolation of a nodal quantity (index `dof` of each node's six
 /// DOFs; the root node is zero) at spanwise coordinate s.
 pub fn nodal_at(model: &crate::beam::BeamModel, u: &[f64], dof: usize, s: f64) -> f64 {
-    let xs = model.node_s();
-    let vals: Vec<f64> = (0..xs.len())
+    linear_clamped(model.node_s(), &nodal_values(model, u, dof), s)
+}
+
+/// The values of a nodal quantity (index `dof` of each node's six DOFs;
+/// zero at the root node) at the nodes, for [`linear_clamped`] over
+/// `model.node_s()` at many points of one state.
+fn nodal_values(model: &crate::beam::BeamModel, u: &[f64], dof: usize) -> Vec<f64> {
+    (0..model.node_s().len())
         .map(|n| crate::beam::dof_index(n, dof).map_or(0.0, |i| u[i]))
-        .collect();
-    linear_clamped(xs, &vals, s)
+        .collect()
 }
 
 /// Section loads of a steady solution moved to the structural nodes: p_x,
@@ -920,8 +960,11 @@ fn load_distribution(
     let op = &case.operating;
     let rot = &case.rotor;
     let b = &case.blade;
+    let xs = model.node_s();
+    let (slopes, twists) = (nodal_values(model, u, 4), nodal_values(model, u, 3));
     let loads_of = |x: &SectionResult| -> [f64; 4] {
-        let beta = flap_slope(case, model, u, x.r);
+        // flap_slope(case, model, u, x.r), with the nodal values taken once.
+        let beta = rot.precone - linear_clamped(xs, &slopes, x.r);
         let a = linear_clamped(&b.r, &b.shear_center, x.r);
         let e = 0.5 * x.chord * (a + 0.5);
         let m_ac = 0.5 * op.rho * x.w * x.w * x.chord * x.chord * x.cm;
@@ -940,7 +983,7 @@ fn load_distribution(
     // is captured instead of extrapolated.
     let end = |r: f64, near: &SectionResult| -> SectionResult {
         let (_, _, chord, theta, af) = section_at(case, r, 0.0);
-        let theta = theta + nodal_at(model, u, 3, r);
+        let theta = theta + linear_clamped(xs, &twists, r);
         let u_t = op.omega * r + tangential;
         let f = aero::section(
             &airfoils[af],
@@ -978,14 +1021,15 @@ fn load_distribution(
             splines: Vec::new(),
         };
     };
-    let mut points: Vec<SectionResult> = Vec::with_capacity(aero.sections.len() + 2);
-    if rot.hub_radius > 0.0 {
-        points.push(end(rot.hub_radius, first));
-    }
-    points.extend(aero.sections.iter().cloned());
-    points.push(end(rot.radius, last));
-    let r: Vec<f64> = points.iter().map(|x| x.r).collect();
-    let values: Vec<[f64; 4]> = points.iter().map(loads_of).collect();
+    let root = (rot.hub_radius > 0.0).then(|| end(rot.hub_radius, first));
+    let tip = end(rot.radius, last);
+    let points = || {
+        root.iter()
+            .chain(&aero.sections)
+            .chain(std::iter::once(&tip))
+    };
+    let r: Vec<f64> = points().map(|x| x.r).collect();
+    let values: Vec<[f64; 4]> = points().map(loads_of).collect();
     let splines = (0..4)
         .filter_map(|k| {
             let v: Vec<f64> = values.iter().map(|p| p[k]).collect();
@@ -1151,56 +1195,164 @@ fn elastic_impl(
     let mut omega_r = options.relaxation;
     let mut last_du: Option<Vec<f64>> = None;
     let mut history = Anderson::default();
+    let uniform = case.analysis.steady_inflow == SteadyInflow::Uniform && case.operating.rho > 0.0;
+    // λ₀ of (28) as a part of the fixed point (uniform inflow, undisturbed
+    // flow): x = (u, R λ₀) ↦ (the structure's equilibrium under the loads
+    // of (u, λ₀), R (λ₀ − g(λ₀)/g′)), g the residual of (28) for the
+    // geometry of u and g′ its slope at the first state. Its fixed point is
+    // the nested one's (g = 0 there), and each iteration takes one blade
+    // element evaluation instead of the chord steps of a λ₀ solve (about
+    // two evaluations). R (m) makes R λ₀ = v_i/Ω a length like u: the
+    // weight of λ₀ in Anderson's least-squares fit.
+    let coupled = uniform && disturbance.is_none();
+    let equation = InflowEquation::of(case);
+    let weight = case.rotor.radius;
+    let dofs = model.dofs();
+    let width = dofs + usize::from(coupled);
     // Another point's secant pairs only with its displacements (a warm
-    // start of the same model).
+    // start of the same model and inflow model).
     if let (Some(sec), Some(_)) = (secant, start) {
         history.carried = sec
             .pairs
             .iter()
-            .filter(|(a, b)| a.len() == model.dofs() && b.len() == model.dofs())
+            .filter(|(a, b)| a.len() == width && b.len() == width)
             .cloned()
             .collect();
     }
     let twisted = |u: &[f64]| -> Vec<Geometry> {
+        let twists = nodal_values(model, u, 3);
         base.iter()
-            .map(|&(r, dr, c, th, af)| (r, dr, c, th + nodal_at(model, u, 3, r), af))
+            .map(|&(r, dr, c, th, af)| {
+                (
+                    r,
+                    dr,
+                    c,
+                    th + linear_clamped(model.node_s(), &twists, r),
+                    af,
+                )
+            })
             .collect()
     };
-    // λ₀ of every iteration by chord-Newton steps from the last one, with
-    // the slope of (28)'s residual taken once at the first state.
-    let uniform = case.analysis.steady_inflow == SteadyInflow::Uniform && case.operating.rho > 0.0;
+    // The slope g′ of (28)'s residual, taken once at the first state (the
+    // last secant of its chord steps).
     let mut slope: Option<f64> = None;
+    // The side of −μ_z the first state's λ₀ lies on: in axial flight (μ = 0)
+    // the residual of (28) is singular at μ_z + λ₀ = 0 and each side a
+    // branch of its own, which a coupled iterate must not leave.
+    let mut branch: Option<f64> = None;
+    let on_branch = |l: f64, branch: Option<f64>| {
+        l.is_finite()
+            && branch.is_some_and(|b| {
+                equation.mu > 1e-9 || (equation.mu_z + l) * (equation.mu_z + b) > 0.0
+            })
+    };
+    // (g′ ≥ 1 on the positive-thrust branch; anything else is no slope to
+    // step with.)
+    let usable = |d: f64| d.is_finite() && d > 0.0;
+    // The coupled iterate's λ₀ (x's last entry over R).
+    let mut lambda: Option<f64> = None;
+    // ∂F/∂λ₀ of the aerodynamic load vector at the first state, and the
+    // evaluation that finds it (the first state's at λ₀ + h).
+    let mut dload: Option<(Vec<f64>, f64)> = None;
+    let mut probe: Option<(SteadyAero, f64, f64)> = None;
+    // A warm start on the positive-thrust branch (μ_z + λ₀ > 0, where the
+    // chord steps of a solved λ₀ would stay too) with the neighbour's slope
+    // and load derivative: coupled from the first step.
+    if let (true, Some(st), Some((d, dl, dt))) =
+        (coupled, start, secant.and_then(|sec| sec.inflow.as_ref()))
+    {
+        if d.is_finite() && *d > 0.0 && dl.len() == dofs && equation.mu_z + st.lambda0 > 0.0 {
+            slope = Some(*d);
+            dload = Some((dl.clone(), *dt));
+            branch = Some(st.lambda0);
+            lambda = Some(st.lambda0);
+        }
+    }
     let (mut last_residual, mut last_thrust_change) = (f64::INFINITY, f64::INFINITY);
+    let mut last_lambda_change = f64::INFINITY;
     for it in 1..=options.max_iterations {
         let geometry = twisted(&state.u);
-        // While the deformation is still far from converged, λ₀ need not be
-        // exact: to a fraction of the last relative change.
-        let mode = match (disturbance, slope, last_lambda) {
-            (Some(d), _, _) => Inflow::Given {
-                lambda0: d.lambda0,
-                tangential: d.tangential,
-            },
-            (None, Some(d), Some(l)) => Inflow::Chord {
-                start: l,
-                slope: Some(d),
-                tolerance: 1e-4 * residual.min(1.0),
-            },
-            // The first state: λ₀ to 1e-6 (refined by the later steps),
-            // from the start's value or a typical one.
-            _ => Inflow::Chord {
-                start: last_lambda.unwrap_or(0.03),
-                slope: None,
-                tolerance: 1e-6,
-            },
+        let (aero, ev, lambda_k, lambda_next) = match (slope, lambda) {
+            (Some(d), Some(l)) if coupled && usable(d) && on_branch(l, branch) => {
+                let ev = evaluate(case, &geometry, airfoils, l);
+                let aero = assemble(case, &geometry, airfoils, &ev, l, 1, false);
+                let next = l - equation.residual(l, ev.thrust) / d;
+                (aero, ev, l, next)
+            }
+            _ => {
+                // λ₀ solved for this geometry: the first state, every
+                // state of the other inflow models, and a coupled iterate
+                // that left its branch or became undefined (its history then
+                // starts anew).
+                if coupled && it > 1 {
+                    history.pairs.clear();
+                    history.carried.clear();
+                }
+                // While the deformation is still far from converged, λ₀
+                // need not be exact: to a fraction of the last relative
+                // change.
+                let mode = match (disturbance, slope, last_lambda) {
+                    (Some(d), _, _) => Inflow::Given {
+                        lambda0: d.lambda0,
+                        tangential: d.tangential,
+                    },
+                    (None, Some(d), Some(l)) => Inflow::Chord {
+                        start: l,
+                        slope: Some(d),
+                        tolerance: 1e-4 * residual.min(1.0),
+                    },
+                    // The first state: λ₀ to 1e-6 (refined by the later
+                    // steps), from the start's value or a typical one.
+                    _ => Inflow::Chord {
+                        start: last_lambda.unwrap_or(0.03),
+                        slope: None,
+                        tolerance: if coupled { 1e-3 } else { 1e-6 },
+                    },
+                };
+                let (aero, ev) =
+                    solve_inflow_from(case, geometry.clone(), airfoils, mode, false, None)?;
+                let l = aero.lambda0;
+                if coupled && slope.is_none() {
+                    // g′ and ∂F/∂λ₀ by a forward difference at the first
+                    // state (g is smooth and nearly linear in λ₀).
+                    let h = 1e-5 * l.abs().max(1e-6);
+                    let ev_h = evaluate(case, &geometry, airfoils, l + h);
+                    slope = Some(
+                        (equation.residual(l + h, ev_h.thrust) - equation.residual(l, ev.thrust))
+                            / h,
+                    );
+                    probe = Some((
+                        assemble(case, &geometry, airfoils, &ev_h, l + h, 0, false),
+                        h,
+                        (ev_h.thrust - ev.thrust) / h,
+                    ));
+                    branch = Some(l);
+                }
+                let next = match slope {
+                    Some(d) if coupled && usable(d) => l - equation.residual(l, ev.thrust) / d,
+                    _ => l,
+                };
+                (aero, ev, l, next)
+            }
         };
-        let (aero, ev) = solve_inflow_from(case, geometry.clone(), airfoils, mode, false, None)?;
-        if uniform && slope.is_none() && disturbance.is_none() {
-            slope = Some(inflow_slope(case, &geometry, airfoils, &aero));
-        }
-        last_lambda = Some(aero.lambda0);
+        last_lambda = Some(lambda_k);
         let tangential = disturbance.map_or(0.0, |d| d.tangential);
         let loads = load_distribution(case, model, airfoils, &state.u, &aero, tangential);
-        let f_ae = model.distributed_load_vector_fn(&|s| loads.at(s));
+        let mut f_ae = model.distributed_load_vector_fn(&|s| loads.at(s));
+        if let Some((aero_h, h, dt)) = probe.take() {
+            let loads_h = load_distribution(case, model, airfoils, &state.u, &aero_h, 0.0);
+            let f_h = model.distributed_load_vector_fn(&|s| loads_h.at(s));
+            dload = Some((
+                f_h.iter().zip(&f_ae).map(|(a, b)| (a - b) / h).collect(),
+                dt,
+            ));
+        }
+        // The coupled step's loads at the updated λ₀, to first order: the
+        // structure then sees about the nested iteration's loads.
+        if let Some((d, _)) = &dload {
+            let dl = lambda_next - lambda_k;
+            f_ae.iter_mut().zip(d).for_each(|(f, d)| *f += dl * d);
+        }
         // The structure's own nonlinearity (K_G of the stresses) is
         // converged inside, starting from the last state's stresses: that
         // takes fewer outer iterations than updating it only here.
@@ -1218,11 +1370,20 @@ fn elastic_impl(
             inner,
             Some((&state.u, &state.stress)),
         )?;
-        let du: Vec<f64> = next.u.iter().zip(&state.u).map(|(a, b)| a - b).collect();
+        let mut du: Vec<f64> = next.u.iter().zip(&state.u).map(|(a, b)| a - b).collect();
         residual = norm(&du) / norm(&next.u).max(f64::MIN_POSITIVE);
         // Relative to the thrust, absolute in vacuo (no thrust at all).
-        let thrust_change = (aero.thrust - last_thrust).abs() / aero.thrust.abs().max(1e-300);
-        last_thrust = aero.thrust;
+        // The coupled step's thrust at the updated λ₀ to first order (about
+        // the nested iteration's: the thrust of this geometry).
+        let thrust = match &dload {
+            Some((_, dt)) => aero.thrust + dt * (lambda_next - lambda_k),
+            None => aero.thrust,
+        };
+        let thrust_change = (thrust - last_thrust).abs() / thrust.abs().max(1e-300);
+        last_thrust = thrust;
+        // The coupled λ₀'s remaining change, relative (absolute below 1e-4,
+        // where λ₀ ≈ 0 in a windmilling or lightly loaded state).
+        let lambda_change = (lambda_next - lambda_k).abs() / lambda_k.abs().max(1e-4);
         let tip_twist = next.u[next.u.len() - 3];
         if !tip_twist.is_finite() || tip_twist.abs() > 0.5 {
             return Err(ElasticError::Diverged {
@@ -1233,18 +1394,40 @@ fn elastic_impl(
                 ),
             });
         }
-        let remaining = |change: f64, previous: f64| {
-            let q = change / previous;
-            if q.is_finite() && q < 0.5 {
+        // One contraction factor q for all three, the largest of their
+        // ratios: the thrust's own ratio can be tiny after an accelerated
+        // step and then promises more than the displacements deliver (the
+        // example at v∞ = 36 m/s, α_H = 30° stopped 3e-9 off in thrust).
+        // (A quantity that did not change at all — λ₀ held or solved
+        // outside the fixed point, the thrust in vacuo — has no say.)
+        let q = [
+            (residual, last_residual),
+            (thrust_change, last_thrust_change),
+            (lambda_change, last_lambda_change),
+        ]
+        .iter()
+        .filter(|(change, _)| *change != 0.0)
+        .map(|(change, previous)| change / previous)
+        .fold(0.0f64, |m, q| {
+            if q.is_finite() {
+                m.max(q)
+            } else {
+                f64::INFINITY
+            }
+        });
+        let remaining = |change: f64| {
+            if q < 0.5 {
                 change * q / (1.0 - q)
             } else {
                 change
             }
         };
-        let converged = remaining(residual, last_residual) <= options.tolerance
-            && remaining(thrust_change, last_thrust_change) <= options.tolerance;
+        let converged = remaining(residual) <= options.tolerance
+            && remaining(thrust_change) <= options.tolerance
+            && remaining(lambda_change) <= options.tolerance;
         last_residual = residual;
         last_thrust_change = thrust_change;
+        last_lambda_change = lambda_change;
         if converged {
             let n = next.u.len();
             // The reported aerodynamics with the section details, for the
@@ -1266,8 +1449,7 @@ fn elastic_impl(
             };
             // The loop's last evaluation is of this geometry at this λ₀:
             // the start of the chord steps.
-            let (aero, _) =
-                solve_inflow_from(case, twisted(&state.u), airfoils, mode, true, Some(ev))?;
+            let (aero, _) = solve_inflow_from(case, geometry, airfoils, mode, true, Some(ev))?;
             let nodes = (0..model.nodes().len())
                 .map(|j| {
                     let d = |k| crate::beam::dof_index(j, k).map_or(0.0, |i| next.u[i]);
@@ -1296,16 +1478,25 @@ fn elastic_impl(
                 iterations: it,
                 residual,
                 nodes,
-                secant: history.secant(),
+                secant: Secant {
+                    inflow: slope.zip(dload).map(|(d, (dl, dt))| (d, dl, dt)),
+                    ..history.secant()
+                },
             });
+        }
+        // The fixed point's residual f = G(x) − x of x = (u, R λ₀).
+        let mut x = state.u.clone();
+        if coupled {
+            x.push(weight * lambda_k);
+            du.push(weight * (lambda_next - lambda_k));
         }
         // Relaxed update with Aitken's dynamic relaxation factor (Irons & Tuck
         // 1969, as in partitioned fluid–structure coupling, Küttler & Wall
         // 2008): ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1}) / ‖r_k − r_{k−1}‖²,
-        // r = u_next − u; the stresses follow the relaxed state. Kept up to
+        // r = x_next − x; the stresses follow the relaxed state. Kept up to
         // date in every iteration: it is the step whenever Anderson's is
         // refused.
-        if let Some(prev) = &last_du {
+        if let Some(prev) = last_du.as_ref().filter(|p| p.len() == du.len()) {
             let diff: Vec<f64> = du.iter().zip(prev).map(|(a, b)| a - b).collect();
             let dd: f64 = diff.iter().map(|x| x * x).sum();
             if dd > 0.0 {
@@ -1319,16 +1510,14 @@ fn elastic_impl(
             history.pairs.clear();
             history.carried.clear();
         }
-        history.push(state.u.clone(), du.clone());
-        let u: Vec<f64> = match history.step() {
+        history.push(x.clone(), du.clone());
+        let mut u: Vec<f64> = match history.step() {
             Some(u) => u,
-            _ => state
-                .u
-                .iter()
-                .zip(&du)
-                .map(|(a, d)| a + omega_r * d)
-                .collect(),
+            _ => x.iter().zip(&du).map(|(a, d)| a + omega_r * d).collect(),
         };
+        if coupled {
+            lambda = u.pop().map(|l| l / weight);
+        }
         last_du = Some(du);
         state = crate::beam::StaticSolution {
             stress: model.stress(&u, omega),
@@ -1400,6 +1589,7 @@ impl Anderson {
         let (du, df) = self.differences();
         Secant {
             pairs: du.into_iter().zip(df).collect(),
+            inflow: None,
         }
     }
 
