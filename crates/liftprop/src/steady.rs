@@ -1100,7 +1100,7 @@ pub fn elastic_from(
     options: ElasticOptions,
     start: Option<ElasticStart>,
 ) -> Result<SteadyElastic, ElasticError> {
-    elastic_impl(case, airfoils, model, options, start, None, None)
+    elastic_impl(case, airfoils, model, options, start, None, None, true)
 }
 
 /// As [`elastic_from`], also with the secant pairs of a neighbouring
@@ -1115,7 +1115,7 @@ pub fn elastic_with(
     start: Option<ElasticStart>,
     secant: Option<&Secant>,
 ) -> Result<SteadyElastic, ElasticError> {
-    elastic_impl(case, airfoils, model, options, start, None, secant)
+    elastic_impl(case, airfoils, model, options, start, None, secant, true)
 }
 
 /// A disturbed pseudo-steady flow: the legacy method's second equilibrium
@@ -1150,9 +1150,14 @@ pub fn elastic_disturbed(
         start,
         Some(disturbance),
         None,
+        true,
     )
 }
 
+/// `couple_inflow`: λ₀ as a part of the fixed point where it applies
+/// (uniform inflow, undisturbed flow); `false` solves it for every state
+/// (the nested iteration, which the tests compare against).
+#[allow(clippy::too_many_arguments)]
 fn elastic_impl(
     case: &Case,
     airfoils: &[AirfoilModel],
@@ -1161,6 +1166,7 @@ fn elastic_impl(
     start: Option<ElasticStart>,
     disturbance: Option<Disturbance>,
     secant: Option<&Secant>,
+    couple_inflow: bool,
 ) -> Result<SteadyElastic, ElasticError> {
     use crate::beam::StaticOptions;
     let omega = case.operating.omega;
@@ -1204,7 +1210,7 @@ fn elastic_impl(
     // element evaluation instead of the chord steps of a λ₀ solve (about
     // two evaluations). R (m) makes R λ₀ = v_i/Ω a length like u: the
     // weight of λ₀ in Anderson's least-squares fit.
-    let coupled = uniform && disturbance.is_none();
+    let coupled = couple_inflow && uniform && disturbance.is_none();
     let equation = InflowEquation::of(case);
     let weight = case.rotor.radius;
     let dofs = model.dofs();
@@ -1312,21 +1318,24 @@ fn elastic_impl(
                 let (aero, ev) =
                     solve_inflow_from(case, geometry.clone(), airfoils, mode, false, None)?;
                 let l = aero.lambda0;
-                if coupled && slope.is_none() {
-                    // g′ and ∂F/∂λ₀ by a forward difference at the first
-                    // state (g is smooth and nearly linear in λ₀).
+                if uniform && disturbance.is_none() && slope.is_none() {
+                    // g′ (and ∂F/∂λ₀ for the coupled steps) by a forward
+                    // difference at the first state (g is smooth and nearly
+                    // linear in λ₀).
                     let h = 1e-5 * l.abs().max(1e-6);
                     let ev_h = evaluate(case, &geometry, airfoils, l + h);
                     slope = Some(
                         (equation.residual(l + h, ev_h.thrust) - equation.residual(l, ev.thrust))
                             / h,
                     );
-                    probe = Some((
-                        assemble(case, &geometry, airfoils, &ev_h, l + h, 0, false),
-                        h,
-                        (ev_h.thrust - ev.thrust) / h,
-                    ));
-                    branch = Some(l);
+                    if coupled {
+                        probe = Some((
+                            assemble(case, &geometry, airfoils, &ev_h, l + h, 0, false),
+                            h,
+                            (ev_h.thrust - ev.thrust) / h,
+                        ));
+                        branch = Some(l);
+                    }
                 }
                 let next = match slope {
                     Some(d) if coupled && usable(d) => l - equation.residual(l, ev.thrust) / d,
@@ -1720,6 +1729,119 @@ fn has_nonnegative_eigenvalue(s: &[[f64; 3]; 3], p: usize) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// λ₀ as a part of the aeroelastic fixed point converges to the fixed
+    /// point of the nested iteration (λ₀ solved for every state), on the
+    /// inflow branches of (28): forward flight (the example), hover, axial
+    /// climb (μ = 0), descent in forward flight, and a windmilling disk
+    /// (v∞ = 36 m/s at α_H = 30°: negative thrust, λ₀ < 0). Both stop at the
+    /// 1e-9 tolerance; against a solve to 1e-13 each is within 5e-11 in
+    /// thrust here, so 1e-8 relative between them is the tolerance with
+    /// margin. The coupled iteration needs no more outer iterations (the
+    /// ten cases of `profile numbers`: the same counts).
+    #[test]
+    fn coupled_inflow_reaches_the_nested_fixed_point() {
+        for sets in [
+            &[][..],
+            &["operating.v_inf=0"],
+            &["operating.v_inf=10", "operating.alpha_h_deg=90"],
+            &["operating.v_inf=10", "operating.alpha_h_deg=-10"],
+            &["operating.v_inf=36", "operating.alpha_h_deg=30"],
+        ] {
+            let overrides: Vec<crate::case::Override> = sets
+                .iter()
+                .map(|s| crate::case::Override::parse(s).unwrap())
+                .collect();
+            let case = Case::example(&overrides).unwrap();
+            let airfoils = crate::airfoil::load(&case).unwrap();
+            let model = crate::beam::BeamModel::from_case(&case);
+            let run = |couple| {
+                elastic_impl(
+                    &case,
+                    &airfoils,
+                    &model,
+                    ElasticOptions::default(),
+                    None,
+                    None,
+                    None,
+                    couple,
+                )
+                .unwrap()
+            };
+            let (coupled, nested) = (run(true), run(false));
+            let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+            assert!(
+                rel(coupled.aero.thrust, nested.aero.thrust) <= 1e-8,
+                "{sets:?}: thrust {} vs {}",
+                coupled.aero.thrust,
+                nested.aero.thrust
+            );
+            assert!(
+                rel(coupled.aero.lambda0, nested.aero.lambda0) <= 1e-8,
+                "{sets:?}: λ₀ {} vs {}",
+                coupled.aero.lambda0,
+                nested.aero.lambda0
+            );
+            let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let du: Vec<f64> = (coupled.structure.u.iter())
+                .zip(&nested.structure.u)
+                .map(|(a, b)| a - b)
+                .collect();
+            assert!(
+                norm(&du) <= 1e-8 * norm(&nested.structure.u),
+                "{sets:?}: ‖Δu‖/‖u‖ = {:.2e}",
+                norm(&du) / norm(&nested.structure.u)
+            );
+            assert!(
+                coupled.iterations <= nested.iterations,
+                "{sets:?}: {} coupled vs {} nested iterations",
+                coupled.iterations,
+                nested.iterations
+            );
+        }
+    }
+
+    /// A warm start carries the coupled iteration's slope of (28) and load
+    /// derivative, and reaches the cold start's equilibrium (1e-8, as
+    /// above) at a neighbouring rotor speed.
+    #[test]
+    fn coupled_warm_start_reaches_the_cold_equilibrium() {
+        let load = |rpm: &str| {
+            let case =
+                Case::example(&[
+                    crate::case::Override::parse(&format!("operating.rpm={rpm}")).unwrap(),
+                ])
+                .unwrap();
+            let airfoils = crate::airfoil::load(&case).unwrap();
+            let model = crate::beam::BeamModel::from_case(&case);
+            (case, airfoils, model)
+        };
+        let (case0, airfoils0, model0) = load("1950");
+        let first = elastic(&case0, &airfoils0, &model0, ElasticOptions::default()).unwrap();
+        assert!(first.secant.inflow.is_some());
+        let (case, airfoils, model) = load("2000");
+        let cold = elastic(&case, &airfoils, &model, ElasticOptions::default()).unwrap();
+        let warm = elastic_with(
+            &case,
+            &airfoils,
+            &model,
+            ElasticOptions::default(),
+            Some(ElasticStart {
+                u: &first.structure.u,
+                lambda0: first.aero.lambda0,
+            }),
+            Some(&first.secant),
+        )
+        .unwrap();
+        assert!((warm.aero.thrust - cold.aero.thrust).abs() <= 1e-8 * cold.aero.thrust);
+        assert!((warm.aero.lambda0 - cold.aero.lambda0).abs() <= 1e-8 * cold.aero.lambda0);
+        assert!(
+            warm.iterations < cold.iterations,
+            "{} vs {}",
+            warm.iterations,
+            cold.iterations
+        );
+    }
 
     /// The iterates of u ↦ G(u) = J u + c with Anderson's steps (plain
     /// ones where it refuses), from u = 0; returns (iterations to
