@@ -197,6 +197,12 @@ impl Akima {
         (v, d)
     }
 
+    /// The knot slopes (the Hermite data with the knots and values), for
+    /// evaluating several interpolants on the same knots with one basis.
+    pub fn slopes(&self) -> &[f64] {
+        &self.t
+    }
+
     /// Value at `x` (see [`Self::eval_with_slope`]).
     pub fn eval(&self, x: f64) -> f64 {
         self.eval_with_slope(x).0

@@ -26,7 +26,7 @@ use crate::aero::{self, Air, SectionFlow};
 use crate::airfoil::AirfoilModel;
 use crate::case::{Case, SteadyInflow};
 use crate::inflow;
-use crate::interp::{Akima, brent, linear_clamped};
+use crate::interp::{Akima, Piece, brent, linear_clamped};
 
 /// One blade section of the steady solution.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -1019,6 +1019,7 @@ fn load_distribution(
             r: vec![rot.hub_radius, rot.radius],
             values: vec![[0.0; 4]; 2],
             splines: Vec::new(),
+            slopes: Vec::new(),
         };
     };
     let root = (rot.hub_radius > 0.0).then(|| end(rot.hub_radius, first));
@@ -1030,13 +1031,27 @@ fn load_distribution(
     };
     let r: Vec<f64> = points().map(|x| x.r).collect();
     let values: Vec<[f64; 4]> = points().map(loads_of).collect();
-    let splines = (0..4)
+    let splines: Vec<Akima> = (0..4)
         .filter_map(|k| {
             let v: Vec<f64> = values.iter().map(|p| p[k]).collect();
             Akima::new(&r, &v)
         })
         .collect();
-    LoadDistribution { r, values, splines }
+    // The four splines' slopes packed per knot (one Hermite basis for all
+    // four in `at`).
+    let slopes = if splines.len() == 4 {
+        (0..r.len())
+            .map(|i| std::array::from_fn(|k| splines[k].slopes()[i]))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    LoadDistribution {
+        r,
+        values,
+        splines,
+        slopes,
+    }
 }
 
 /// Aerodynamic loads per length along the blade, blade frame: (p_x, p_y,
@@ -1049,15 +1064,37 @@ pub struct LoadDistribution {
     /// (p_x, p_y, p_z) in N/m and m_x in N m/m at each point.
     pub values: Vec<[f64; 4]>,
     splines: Vec<Akima>,
+    /// The splines' knot slopes, per knot.
+    slopes: Vec<[f64; 4]>,
 }
 
 impl LoadDistribution {
     /// The loads per length at spanwise coordinate s.
     pub fn at(&self, s: f64) -> [f64; 4] {
         if self.splines.len() == 4 {
-            // The four splines share their knots: one search for all.
-            let piece = self.splines[0].locate(s);
-            std::array::from_fn(|k| self.splines[k].eval_in(piece, s).0)
+            // The four splines share their knots: one search and one cubic
+            // Hermite basis for all (the arithmetic of `Akima::eval_in`, bit
+            // for bit).
+            let (x, y) = (&self.r, &self.values);
+            let k = match self.splines[0].locate(s) {
+                Piece::Below => return y[0],
+                Piece::Above => return y[y.len() - 1],
+                Piece::Inside(k) => k,
+            };
+            let h = x[k + 1] - x[k];
+            let t = (s - x[k]) / h;
+            let t2 = t * t;
+            let t3 = t2 * t;
+            let c = [
+                2.0 * t3 - 3.0 * t2 + 1.0,
+                t3 - 2.0 * t2 + t,
+                -2.0 * t3 + 3.0 * t2,
+                t3 - t2,
+            ];
+            let (m0, m1) = (&self.slopes[k], &self.slopes[k + 1]);
+            std::array::from_fn(|j| {
+                c[0] * y[k][j] + c[1] * (m0[j] * h) + c[2] * y[k + 1][j] + c[3] * (m1[j] * h)
+            })
         } else {
             self.values[0]
         }
