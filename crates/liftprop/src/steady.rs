@@ -1276,8 +1276,8 @@ fn elastic_impl(
             })
             .collect()
     };
-    // The slope g′ of (28)'s residual, taken once at the first state (the
-    // last secant of its chord steps).
+    // The slope g′ of (28)'s residual, taken once at the first state (a
+    // forward difference) or carried by a warm start.
     let mut slope: Option<f64> = None;
     // The side of −μ_z the first state's λ₀ lies on: in axial flight (μ = 0)
     // the residual of (28) is singular at μ_z + λ₀ = 0 and each side a
@@ -1304,7 +1304,7 @@ fn elastic_impl(
     if let (true, Some(st), Some((d, dl, dt))) =
         (coupled, start, secant.and_then(|sec| sec.inflow.as_ref()))
     {
-        if d.is_finite() && *d > 0.0 && dl.len() == dofs && equation.mu_z + st.lambda0 > 0.0 {
+        if usable(*d) && dl.len() == dofs && equation.mu_z + st.lambda0 > 0.0 {
             slope = Some(*d);
             dload = Some((dl.clone(), *dt));
             branch = Some(st.lambda0);
