@@ -576,11 +576,16 @@ fn dot_fixed<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
     for k in 0..N {
         acc[k % 4] += a[k] * b[k];
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
+    // Lanes as in [`dot`].
+    (acc[0] + acc[2]) + (acc[1] + acc[3])
 }
 
 /// Dot product with four independent accumulators (a single accumulator
-/// is bound by the latency of the additions; this one vectorises).
+/// is bound by the latency of the additions; this one vectorises). The
+/// accumulators are summed as (0 + 2) + (1 + 3): lanes 0, 1 and 2, 3 are
+/// the two packed registers, added lane by lane before the one horizontal
+/// add; the order (0 + 1) + (2 + 3) made the compiler shuffle the lanes in
+/// every step of the loop (about twice the instructions).
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let tail: f64 = ca
@@ -595,7 +600,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
             acc[l] += x[l] * y[l];
         }
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
 #[cfg(test)]

@@ -1528,9 +1528,18 @@ pub fn aeroelastic_modes(
 /// its eigenvector (modal coordinates).
 pub(crate) type Eigenpair = (Complex64, Vec<Complex64>);
 
-/// [`aeroelastic_modes`] with every eigenpair of its first-order system
-/// (for continuing the modes to unsteady aerodynamics without solving it
-/// again).
+/// [`aeroelastic_modes`] with the eigenpairs of its first-order system that
+/// the reported modes come from (for continuing the modes to unsteady
+/// aerodynamics without solving it again): each oscillatory root with its
+/// conjugate, each real positive (divergent) root.
+///
+/// The eigenvalues of the 2m × 2m first-order matrix come from the Francis
+/// QR iteration without vectors, and the displacement part x of each
+/// reported root's eigenvector [x; λx] from inverse iteration on the
+/// quadratic (λ² I + λ M_r⁻¹C_r + M_r⁻¹K_r) x = 0
+/// ([`crate::small_eigen`]): the same eigenpairs as the dense eigensolution
+/// (to its round-off), which remains the fallback where those kernels
+/// cannot certify theirs.
 pub(crate) fn aeroelastic_modes_and_pairs(
     system: &DynamicSystem,
     modes: &[Mode],
@@ -1544,9 +1553,9 @@ pub(crate) fn aeroelastic_modes_and_pairs(
     }
     let project = |a: &BandMatrix<f64>| -> Mat<f64> {
         let av: Vec<Vec<f64>> = modes.iter().map(|x| a.mul_vec(&x.shape)).collect();
-        Mat::from_fn(m, m, |i, j| {
-            modes[i].shape.iter().zip(&av[j]).map(|(p, q)| p * q).sum()
-        })
+        // The packed four-way dot product (an iterator sum is one serial
+        // chain of adds: most of this function's instructions).
+        Mat::from_fn(m, m, |i, j| crate::banded::dot(&modes[i].shape, &av[j]))
     };
     let (mr, cr, kr) = (
         project(&system.mass),
@@ -1562,26 +1571,39 @@ pub(crate) fn aeroelastic_modes_and_pairs(
         (false, true) => -minv_k[(i - m, j)],
         (false, false) => -minv_c[(i - m, j - m)],
     });
-    let eig = a.eigen().map_err(|_| HarmonicError::Eigen)?;
-    let s = eig.S();
-    let u = eig.U();
+    let reported = |l: Complex64| {
+        let size = l.norm();
+        let oscillatory = l.im > 1e-9 * size.max(1.0);
+        let divergent = l.im.abs() <= 1e-9 * size.max(1.0) && l.re > 0.0;
+        (oscillatory, divergent)
+    };
+    let pairs = reported_pairs(&a, &minv_c, &minv_k, m, &reported)
+        .map(Ok)
+        .unwrap_or_else(|| {
+            let eig = a.eigen().map_err(|_| HarmonicError::Eigen)?;
+            let (s, u) = (eig.S(), eig.U());
+            Ok((0..2 * m)
+                .map(|k| {
+                    let v = (0..m)
+                        .map(|i| Complex64::new(u[(i, k)].re, u[(i, k)].im))
+                        .collect();
+                    (Complex64::new(s[k].re, s[k].im), v)
+                })
+                .collect::<Vec<Eigenpair>>())
+        })?;
     let mut out = Vec::new();
-    for k in 0..2 * m {
-        let l = s[k];
-        let lambda = Complex64::new(l.re, l.im);
+    for (lambda, u) in &pairs {
+        let lambda = *lambda;
         let size = lambda.norm();
-        let oscillatory = lambda.im > 1e-9 * size.max(1.0);
-        let divergent = lambda.im.abs() <= 1e-9 * size.max(1.0) && lambda.re > 0.0;
+        let (oscillatory, divergent) = reported(lambda);
         if !(oscillatory || divergent) {
             continue;
         }
         // The dominant structural mode in the eigenvector's displacement part.
         let dominant = (0..m)
             .max_by(|&a, &b| {
-                let na =
-                    u[(a, k)].re.hypot(u[(a, k)].im) * modes[a].omega_squared.abs().sqrt().max(1.0);
-                let nb =
-                    u[(b, k)].re.hypot(u[(b, k)].im) * modes[b].omega_squared.abs().sqrt().max(1.0);
+                let na = u[a].norm() * modes[a].omega_squared.abs().sqrt().max(1.0);
+                let nb = u[b].norm() * modes[b].omega_squared.abs().sqrt().max(1.0);
                 na.total_cmp(&nb)
             })
             .unwrap_or(0);
@@ -1606,15 +1628,55 @@ pub(crate) fn aeroelastic_modes_and_pairs(
     for (i, x) in out.iter_mut().enumerate() {
         x.index = i + 1;
     }
-    let pairs = (0..2 * m)
-        .map(|k| {
-            let v = (0..m)
-                .map(|i| Complex64::new(u[(i, k)].re, u[(i, k)].im))
-                .collect();
-            (Complex64::new(s[k].re, s[k].im), v)
+    Ok((out, pairs))
+}
+
+/// The reported roots of the first-order matrix `a` = [0 I; −K −C] (K, C
+/// = `minv_k`, `minv_c`, m × m) with the displacement parts of their
+/// eigenvectors, each oscillatory root followed by its conjugate; `None`
+/// where the QR iteration or an inverse iteration fails.
+fn reported_pairs(
+    a: &faer::Mat<f64>,
+    minv_c: &faer::Mat<f64>,
+    minv_k: &faer::Mat<f64>,
+    m: usize,
+    reported: &dyn Fn(Complex64) -> (bool, bool),
+) -> Option<Vec<Eigenpair>> {
+    let n = 2 * m;
+    let mut dense: Vec<f64> = (0..n * n).map(|ij| a[(ij / n, ij % n)]).collect();
+    let values = crate::small_eigen::real_eigenvalues(&mut dense, n)?;
+    let c: Vec<f64> = (0..m * m).map(|ij| minv_c[(ij / m, ij % m)]).collect();
+    let k: Vec<f64> = (0..m * m).map(|ij| minv_k[(ij / m, ij % m)]).collect();
+    let mut wanted: Vec<Complex64> = values
+        .into_iter()
+        .filter(|&l| {
+            let (oscillatory, divergent) = reported(l);
+            oscillatory || divergent
         })
         .collect();
-    Ok((out, pairs))
+    // Equal roots next to each other, so that a multiple one is one cluster.
+    wanted.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+    let mut pairs: Vec<Eigenpair> = Vec::with_capacity(2 * wanted.len());
+    let mut found: Vec<(Complex64, Vec<Complex64>)> = Vec::with_capacity(wanted.len());
+    for &l in &wanted {
+        let cluster: Vec<&[Complex64]> = found
+            .iter()
+            .filter(|(z, _)| (z - l).norm() <= 1e-8 * l.norm())
+            .map(|(_, v)| v.as_slice())
+            .collect();
+        let x = crate::small_eigen::quadratic_null_vector(&c, &k, m, l, &cluster)?;
+        found.push((l, x));
+    }
+    for (l, x) in found {
+        if l.im != 0.0 {
+            let conj: Vec<Complex64> = x.iter().map(|z| z.conj()).collect();
+            pairs.push((l, x));
+            pairs.push((l.conj(), conj));
+        } else {
+            pairs.push((l, x));
+        }
+    }
+    Some(pairs)
 }
 
 /// A profile over the radius through section values: an Akima spline (as

@@ -32,6 +32,7 @@ pub mod modal;
 pub mod pipeline;
 pub mod resonance;
 pub mod schema;
+pub mod small_eigen;
 pub mod stability;
 pub mod steady;
 pub mod stress;

@@ -102,3 +102,118 @@ fn paper_variant_reproduces_its_recorded_numbers() {
         }
     }
 }
+
+/// The quasi-steady damped modes (the QR iteration without vectors and
+/// inverse iteration for the reported roots' vectors) against the oracle
+/// of faer's dense eigensolution of the same first-order system
+/// [0 I; −M_r⁻¹K_r −M_r⁻¹C_r] of the example: the same roots to their
+/// conditioning (1e-9 of |λ|: the oracle's own roots move by up to 1e-10
+/// when the reduced matrices change in the last bit; neither solution is
+/// the more exact, both have a backward error at round-off), the same
+/// kinds.
+#[test]
+fn damped_modes_match_the_dense_eigensolution() {
+    use faer::Mat;
+    use faer::linalg::solvers::Solve;
+    let o = [
+        Override::parse("analysis.linearisation=paper").unwrap(),
+        Override::parse("analysis.unsteady=quasi-steady").unwrap(),
+    ];
+    let case = Case::example(&o).unwrap();
+    let airfoils = airfoil::load(&case).unwrap();
+    let model = liftprop::beam::BeamModel::from_case(&case);
+    let state = steady::elastic(&case, &airfoils, &model, ElasticOptions::default()).unwrap();
+    let modes = modal::natural_modes_about(&model, state.structure.clone(), 10)
+        .unwrap()
+        .modes;
+    let options = HarmonicOptions::from_case(&case);
+    let response = harmonic::solve(&case, &airfoils, &model, &state, &modes, options).unwrap();
+    let omega = case.operating.omega;
+    let got = harmonic::aeroelastic_modes(&response.system, &modes, omega).unwrap();
+    let m = modes.len();
+    let project = |a: &liftprop::banded::BandMatrix<f64>| {
+        let av: Vec<Vec<f64>> = modes.iter().map(|x| a.mul_vec(&x.shape)).collect();
+        // The library's dot product: the same reduced matrices bit for bit.
+        Mat::from_fn(m, m, |i, j| liftprop::banded::dot(&modes[i].shape, &av[j]))
+    };
+    let sys = &response.system;
+    let (mr, cr, kr) = (
+        project(&sys.mass),
+        project(&sys.damping),
+        project(&sys.stiffness),
+    );
+    let lu = mr.partial_piv_lu();
+    let (mk, mc) = (lu.solve(&kr), lu.solve(&cr));
+    let a = Mat::from_fn(2 * m, 2 * m, |i, j| match (i < m, j < m) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(i == j - m),
+        (false, true) => -mk[(i - m, j)],
+        (false, false) => -mc[(i - m, j - m)],
+    });
+    let eig = a.eigen().unwrap();
+    let mut oracle: Vec<(f64, f64, liftprop::modal::ModeKind)> = (0..2 * m)
+        .filter(|&k| eig.S()[k].im > 0.0)
+        .map(|k| {
+            let (re, im) = (eig.S()[k].re, eig.S()[k].im);
+            let size = re.hypot(im);
+            // The dominant structural mode, weighted as the library does.
+            let u = eig.U();
+            let dominant = (0..m)
+                .max_by(|&a, &b| {
+                    let w = |i: usize| {
+                        u[(i, k)].re.hypot(u[(i, k)].im)
+                            * modes[i].omega_squared.abs().sqrt().max(1.0)
+                    };
+                    w(a).total_cmp(&w(b))
+                })
+                .unwrap();
+            (
+                size / std::f64::consts::TAU,
+                -re / size,
+                modes[dominant].kind,
+            )
+        })
+        .collect();
+    oracle.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(got.len(), m);
+    assert_eq!(oracle.len(), m);
+    // The backward error: each root makes A − λI singular to round-off,
+    // σ_min(A − λI) ≤ 1e-16 ‖A‖_F (both solutions reach 1e-18 ‖A‖_F here).
+    let norm_a = (0..4 * m * m)
+        .map(|ij| a[(ij / (2 * m), ij % (2 * m))].powi(2))
+        .sum::<f64>()
+        .sqrt();
+    for g in &got {
+        use faer::c64;
+        let w = g.frequency_hz * std::f64::consts::TAU;
+        let (re, im) = (
+            -g.damping_ratio * w,
+            g.damped_frequency_hz * std::f64::consts::TAU,
+        );
+        let shifted = Mat::<c64>::from_fn(2 * m, 2 * m, |i, j| {
+            let d = if i == j {
+                c64::new(re, im)
+            } else {
+                c64::new(0.0, 0.0)
+            };
+            c64::new(a[(i, j)], 0.0) - d
+        });
+        let sv = shifted.singular_values().unwrap();
+        let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(smin <= 1e-16 * norm_a, "σ_min = {smin:e}, ‖A‖ = {norm_a:e}");
+    }
+    for (g, (f, zeta, kind)) in got.iter().zip(&oracle) {
+        assert!(
+            (g.frequency_hz - f).abs() < 1e-9 * f,
+            "{} vs {f}",
+            g.frequency_hz
+        );
+        // ζ = −Re λ/|λ| to 1e-9 (absolute), as λ.
+        assert!(
+            (g.damping_ratio - zeta).abs() < 1e-9,
+            "{} vs {zeta}",
+            g.damping_ratio
+        );
+        assert_eq!(g.kind, *kind);
+    }
+}
