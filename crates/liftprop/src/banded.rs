@@ -133,11 +133,15 @@ impl BandMatrix<f64> {
         assert_eq!(scale.len(), self.n, "one scale per row");
         let mut out = self.clone();
         let (ldab, kv) = (self.ldab(), self.kl + self.ku);
-        for j in 0..self.n {
+        for (j, &sj) in scale.iter().enumerate() {
             let lo = j.saturating_sub(self.ku);
             let hi = (j + self.kl).min(self.n.saturating_sub(1));
-            for i in lo..=hi {
-                out.ab[kv + i - j + j * ldab] *= scale[i] * scale[j];
+            // Column j's band entries, rows lo..=hi, are contiguous: the
+            // same products as entry by entry, without the index arithmetic.
+            let start = kv + lo - j + j * ldab;
+            let col = &mut out.ab[start..start + (hi - lo + 1)];
+            for (a, &si) in col.iter_mut().zip(&scale[lo..=hi]) {
+                *a *= si * sj;
             }
         }
         out

@@ -506,17 +506,36 @@ struct Krylov {
 
 impl Krylov {
     /// Classical Gram–Schmidt of `y` against the basis in the M inner
-    /// product, twice; returns the coefficients (summed over both passes).
+    /// product, twice (CGS2: Giraud, Langou, Rozložník & van den Eshof,
+    /// Numer. Math. 101, 2005 — as orthogonal as modified Gram–Schmidt
+    /// twice); returns the coefficients (summed over both passes). In each
+    /// pass all coefficients are taken against the same y, then y is
+    /// updated by four basis vectors per sweep (one load and store of y per
+    /// four instead of per vector).
     fn orthogonalise(&self, y: &mut [f64]) -> Vec<f64> {
         let mut coefficients = vec![0.0; self.basis.len()];
+        let mut c = vec![0.0; self.basis.len()];
         // Twice always: a selective second pass (Daniel, Gragg, Kaufman &
         // Stewart's test, ‖y₁‖ < ‖y₀‖/√2) saves nothing here, the image of a
         // shift-invert step lying mostly in the basis already.
         for _ in 0..2 {
-            for ((b, mb), total) in self.basis.iter().zip(&self.mbasis).zip(&mut coefficients) {
-                let c = dot(mb, y);
-                *total += c;
-                y.iter_mut().zip(b).for_each(|(yi, bi)| *yi -= c * bi);
+            for (ci, mb) in c.iter_mut().zip(&self.mbasis) {
+                *ci = dot(mb, y);
+            }
+            let (quads, rest) = self.basis.split_at(self.basis.len() / 4 * 4);
+            for (b, cq) in quads.chunks_exact(4).zip(c.chunks_exact(4)) {
+                let (c0, c1, c2, c3) = (cq[0], cq[1], cq[2], cq[3]);
+                for ((((yi, b0), b1), b2), b3) in
+                    y.iter_mut().zip(&b[0]).zip(&b[1]).zip(&b[2]).zip(&b[3])
+                {
+                    *yi -= (c0 * b0 + c1 * b1) + (c2 * b2 + c3 * b3);
+                }
+            }
+            for (b, &ci) in rest.iter().zip(&c[quads.len()..]) {
+                y.iter_mut().zip(b).for_each(|(yi, bi)| *yi -= ci * bi);
+            }
+            for (total, ci) in coefficients.iter_mut().zip(&c) {
+                *total += ci;
             }
         }
         coefficients
