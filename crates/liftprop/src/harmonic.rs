@@ -1647,18 +1647,17 @@ fn reported_pairs(
     let values = crate::small_eigen::real_eigenvalues(&mut dense, n)?;
     let c: Vec<f64> = (0..m * m).map(|ij| minv_c[(ij / m, ij % m)]).collect();
     let k: Vec<f64> = (0..m * m).map(|ij| minv_k[(ij / m, ij % m)]).collect();
-    let mut wanted: Vec<Complex64> = values
+    let wanted: Vec<Complex64> = values
         .into_iter()
         .filter(|&l| {
             let (oscillatory, divergent) = reported(l);
             oscillatory || divergent
         })
         .collect();
-    // Equal roots next to each other, so that a multiple one is one cluster.
-    wanted.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
     let mut pairs: Vec<Eigenpair> = Vec::with_capacity(2 * wanted.len());
     let mut found: Vec<(Complex64, Vec<Complex64>)> = Vec::with_capacity(wanted.len());
     for &l in &wanted {
+        // A multiple root: its earlier copies' vectors, for independent ones.
         let cluster: Vec<&[Complex64]> = found
             .iter()
             .filter(|(z, _)| (z - l).norm() <= 1e-8 * l.norm())
