@@ -25,12 +25,12 @@ use num_complex::Complex64;
 /// quasi-triangular form by the Francis double-shift QR iteration (`hqr`).
 /// Complex eigenvalues come in exactly conjugate pairs, real ones have an
 /// imaginary part of exactly 0. `None` if an eigenvalue takes more than 30
-/// iterations (EISPACK's limit).
+/// iterations (EISPACK's limit) or is not finite.
 pub fn real_eigenvalues(a: &mut [f64], n: usize) -> Option<Vec<Complex64>> {
     assert_eq!(a.len(), n * n, "an n × n matrix");
     balance(a, n);
     hessenberg(a, n);
-    hqr(a, n)
+    hqr(a, n).filter(|w| w.iter().all(|z| z.is_finite()))
 }
 
 /// Balancing by powers of two (`balanc`): row and column norms of each
@@ -51,7 +51,9 @@ fn balance(a: &mut [f64], n: usize) {
                     r += a[i * n + j].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            // Nothing to balance; and a non-finite sum would never leave
+            // the scaling loops (the QR iteration then reports failure).
+            if c == 0.0 || r == 0.0 || !(c + r).is_finite() {
                 continue;
             }
             let s = c + r;
@@ -520,6 +522,16 @@ mod tests {
             for g in &got {
                 assert!(quadratic_null_vector(&c, &k, m, *g, &[]).is_some(), "{g}");
             }
+        }
+    }
+
+    /// A matrix with an infinite or NaN entry: `None` (the caller falls
+    /// back to the dense solver, which reports the error), no endless loop.
+    #[test]
+    fn non_finite_matrices_fail_instead_of_looping() {
+        for bad in [f64::INFINITY, f64::NAN] {
+            let mut a = vec![1.0, 2.0, 0.5, bad, 3.0, 1.0, 0.25, 1.0, 2.0];
+            assert!(real_eigenvalues(&mut a, 3).is_none());
         }
     }
 
