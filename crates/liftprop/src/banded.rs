@@ -133,11 +133,15 @@ impl BandMatrix<f64> {
         assert_eq!(scale.len(), self.n, "one scale per row");
         let mut out = self.clone();
         let (ldab, kv) = (self.ldab(), self.kl + self.ku);
-        for j in 0..self.n {
+        for (j, &sj) in scale.iter().enumerate() {
             let lo = j.saturating_sub(self.ku);
             let hi = (j + self.kl).min(self.n.saturating_sub(1));
-            for i in lo..=hi {
-                out.ab[kv + i - j + j * ldab] *= scale[i] * scale[j];
+            // Column j's band entries, rows lo..=hi, are contiguous: the
+            // same products as entry by entry, without the index arithmetic.
+            let start = kv + lo - j + j * ldab;
+            let col = &mut out.ab[start..start + (hi - lo + 1)];
+            for (a, &si) in col.iter_mut().zip(&scale[lo..=hi]) {
+                *a *= si * sj;
             }
         }
         out
@@ -576,11 +580,16 @@ fn dot_fixed<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
     for k in 0..N {
         acc[k % 4] += a[k] * b[k];
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
+    // Lanes as in [`dot`].
+    (acc[0] + acc[2]) + (acc[1] + acc[3])
 }
 
 /// Dot product with four independent accumulators (a single accumulator
-/// is bound by the latency of the additions; this one vectorises).
+/// is bound by the latency of the additions; this one vectorises). The
+/// accumulators are summed as (0 + 2) + (1 + 3): lanes 0, 1 and 2, 3 are
+/// the two packed registers, added lane by lane before the one horizontal
+/// add; the order (0 + 1) + (2 + 3) made the compiler shuffle the lanes in
+/// every step of the loop (about twice the instructions).
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let tail: f64 = ca
@@ -595,7 +604,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
             acc[l] += x[l] * y[l];
         }
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
 #[cfg(test)]
