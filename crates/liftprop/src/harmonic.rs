@@ -2127,8 +2127,8 @@ struct QuadraturePoint {
 
 /// The Jacobian's part through the 3/4-chord angle at a quadrature point,
 /// ∂p/∂q = (∂p/∂α_eff)(∂α/∂q) + the rest, as two-sided harmonics over the
-/// revolution (index M + m, m ∈ −M..=M, M the Jacobian harmonics kept), and
-/// the lift deficiency's change C(k_r) − 1 of each harmonic r of the angle
+/// revolution (index A + m, m ∈ −A..=A), and the lift deficiency's change
+/// C(k_r) − 1 of each harmonic r ∈ −R..=R of the angle (index R + r)
 /// (docs/harmonic.md, "The circulation lag of the periodic coupling").
 #[derive(Debug, Clone, PartialEq)]
 struct LagPoint {
@@ -2140,25 +2140,36 @@ struct LagPoint {
     d: Vec<Complex64>,
 }
 
+/// The harmonics A of the angle path's factors a and b kept: they are
+/// smooth over the revolution (harmonic m of the order μᵐ of the mean), so
+/// the products of three or more revolutions are left out (docs/harmonic.md
+/// gives what that changes on the example).
+const LAG_FACTOR_HARMONICS: usize = 3;
+
 impl LagPoint {
     /// The harmonics r ∈ −M..=M of the 3/4-chord angle of the motion:
     /// A_r = Σ_q a_{r−q} · z_q over q ∈ −n..=n (z_−q = conj z_q), the motion
     /// `motion[q]` (two-sided, q ≥ 0) at quadrature point `g`.
     fn angles(&self, motion: &[ElementMotion], g: usize) -> Vec<Complex64> {
-        let top = (self.a.len() / 2) as isize;
+        let (ta, tr) = self.tops();
         let n = motion.len() as isize - 1;
-        let mut out = vec![Complex64::new(0.0, 0.0); self.a.len()];
+        let mut out = vec![Complex64::new(0.0, 0.0); self.d.len()];
         for q in -n..=n {
             let z = motion[q.unsigned_abs()][g];
             let z = if q < 0 { z.map(|v| v.conj()) } else { z };
-            for r in (q - top).max(-top)..=(q + top).min(top) {
-                let a = &self.a[(top + r - q) as usize];
-                out[(top + r) as usize] += (0..MOTION_VARIABLES)
+            for r in (q - ta).max(-tr)..=(q + ta).min(tr) {
+                let a = &self.a[(ta + r - q) as usize];
+                out[(tr + r) as usize] += (0..MOTION_VARIABLES)
                     .map(|k| a[k] * z[k])
                     .sum::<Complex64>();
             }
         }
         out
+    }
+
+    /// (A, R): the harmonics kept of the factors and of the angle.
+    fn tops(&self) -> (isize, isize) {
+        ((self.a.len() / 2) as isize, (self.d.len() / 2) as isize)
     }
 
     /// `angles` after the motion of harmonic p ≥ 0 at the point changed from
@@ -2170,7 +2181,7 @@ impl LagPoint {
         old: &[Complex64; MOTION_VARIABLES],
         new: &[Complex64; MOTION_VARIABLES],
     ) {
-        let top = (self.a.len() / 2) as isize;
+        let (ta, tr) = self.tops();
         let delta: [Complex64; MOTION_VARIABLES] = std::array::from_fn(|k| new[k] - old[k]);
         let sides: &[isize] = if p == 0 { &[0] } else { &[1, -1] };
         for &side in sides {
@@ -2180,9 +2191,9 @@ impl LagPoint {
             } else {
                 delta
             };
-            for r in (q - top).max(-top)..=(q + top).min(top) {
-                let a = &self.a[(top + r - q) as usize];
-                angles[(top + r) as usize] += (0..MOTION_VARIABLES)
+            for r in (q - ta).max(-tr)..=(q + ta).min(tr) {
+                let a = &self.a[(ta + r - q) as usize];
+                angles[(tr + r) as usize] += (0..MOTION_VARIABLES)
                     .map(|k| a[k] * z[k])
                     .sum::<Complex64>();
             }
@@ -2200,21 +2211,21 @@ impl LagPoint {
         p: usize,
         z_p: &[Complex64; MOTION_VARIABLES],
     ) -> [Complex64; 4] {
-        let top = (self.a.len() / 2) as isize;
+        let (ta, tr) = self.tops();
         let p = p as isize;
         let mut out = [Complex64::new(0.0, 0.0); 4];
-        for r in (p - top).max(-top)..=(p + top).min(top) {
-            let x = self.d[(top + r) as usize] * angles[(top + r) as usize];
-            for (o, b) in out.iter_mut().zip(&self.b[(top + p - r) as usize]) {
+        for r in (p - ta).max(-tr)..=(p + ta).min(tr) {
+            let x = self.d[(tr + r) as usize] * angles[(tr + r) as usize];
+            for (o, b) in out.iter_mut().zip(&self.b[(ta + p - r) as usize]) {
                 *o += b * x;
             }
         }
-        if p <= top {
+        if p <= tr {
             let own: Complex64 = (0..MOTION_VARIABLES)
-                .map(|k| self.a[top as usize][k] * z_p[k])
+                .map(|k| self.a[ta as usize][k] * z_p[k])
                 .sum::<Complex64>()
-                * self.d[(top + p) as usize];
-            for (o, b) in out.iter_mut().zip(&self.b[top as usize]) {
+                * self.d[(tr + p) as usize];
+            for (o, b) in out.iter_mut().zip(&self.b[ta as usize]) {
                 *o -= b * own;
             }
         }
@@ -2226,12 +2237,12 @@ impl LagPoint {
     /// still: Σ_{r ≠ p} b_{p−r} (C(k_r) − 1) α_r (r = p: the per-harmonic
     /// correction of the excitation).
     fn excitation(&self, alpha: &[Complex64], p: usize) -> [Complex64; 4] {
-        let top = (self.a.len() / 2) as isize;
+        let (ta, tr) = self.tops();
         let p = p as isize;
         let mut out = [Complex64::new(0.0, 0.0); 4];
-        for r in ((p - top).max(-top)..=(p + top).min(top)).filter(|&r| r != p) {
-            let x = self.d[(top + r) as usize] * alpha[(top + r) as usize];
-            for (o, b) in out.iter_mut().zip(&self.b[(top + p - r) as usize]) {
+        for r in ((p - ta).max(-tr)..=(p + ta).min(tr)).filter(|&r| r != p) {
+            let x = self.d[(tr + r) as usize] * alpha[(tr + r) as usize];
+            for (o, b) in out.iter_mut().zip(&self.b[(ta + p - r) as usize]) {
                 *o += b * x;
             }
         }
@@ -2439,14 +2450,24 @@ impl ProjectedAero {
                 _ => l.load_alpha[i - 1 - MOTION_VARIABLES].clone(),
             }
         };
+        // The factors' harmonics A and the angle's R = n + A (the harmonics
+        // of a product of a motion harmonic ≤ n and a factor harmonic ≤ A).
+        let lag_factor_harmonics = LAG_FACTOR_HARMONICS.min(jacobian_harmonics);
+        let lag_angle_harmonics = (harmonics + lag_factor_harmonics).min(jacobian_harmonics);
         let lag_profiles: Vec<Vec<ComplexProfile>> = if lag {
             let paths: Vec<Vec<Harmonics>> = sections
                 .iter()
                 .map(|x| (0..1 + MOTION_VARIABLES + 4).map(|i| path(x, i)).collect())
                 .collect();
-            (0..=jacobian_harmonics)
+            (0..=lag_angle_harmonics)
                 .map(|h| {
-                    (0..1 + MOTION_VARIABLES + 4)
+                    // The angle to R harmonics, the factors to A.
+                    let quantities = if h <= lag_factor_harmonics {
+                        1 + MOTION_VARIABLES + 4
+                    } else {
+                        1
+                    };
+                    (0..quantities)
                         .map(|i| {
                             let part = |im: bool| {
                                 let v = paths
@@ -2552,7 +2573,7 @@ impl ProjectedAero {
                         .collect()
                 };
                 let lag_point = lag.then(|| {
-                    let top = jacobian_harmonics as isize;
+                    let (ta, tr) = (lag_factor_harmonics as isize, lag_angle_harmonics as isize);
                     let one_sided: Vec<Vec<Complex64>> = lag_profiles
                         .iter()
                         .map(|hp| hp.iter().map(|p| p.at(&radii, &basis, s)).collect())
@@ -2566,15 +2587,15 @@ impl ProjectedAero {
                     let tau = time_scale.at(&radii, &basis, s);
                     let model_u = case.analysis.unsteady;
                     let point = LagPoint {
-                        a: (-top..=top)
+                        a: (-ta..=ta)
                             .map(|m| std::array::from_fn(|k| two_sided(1 + k, m)))
                             .collect(),
-                        b: (-top..=top)
+                        b: (-ta..=ta)
                             .map(|m| {
                                 std::array::from_fn(|c| two_sided(1 + MOTION_VARIABLES + c, m))
                             })
                             .collect(),
-                        d: (-top..=top)
+                        d: (-tr..=tr)
                             .map(|r| {
                                 let k = r.unsigned_abs() as f64 * rotor_omega * tau;
                                 let d = model_u.deficiency(k) - 1.0;
@@ -2590,7 +2611,7 @@ impl ProjectedAero {
                     };
                     // The excitation's change from the lag of the angle
                     // harmonics r ≠ p of the blade held still.
-                    let alpha: Vec<Complex64> = (-top..=top).map(|m| two_sided(0, m)).collect();
+                    let alpha: Vec<Complex64> = (-tr..=tr).map(|m| two_sided(0, m)).collect();
                     for (h, fh) in f.iter_mut().enumerate() {
                         let e = point.excitation(&alpha, h);
                         let scale = if h == 0 { jw } else { 2.0 * jw };
