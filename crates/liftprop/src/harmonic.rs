@@ -1151,7 +1151,6 @@ fn harmonic_balance(
             system.factor_corrected(p as f64 * omega, correction.as_ref())
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let uncoupled = u.to_vec();
     let sweeps = match balance {
         Balance::Auto => match gauss_seidel(&factors, projected, model, external, u, omega) {
             Ok(sweeps) => return Ok(sweeps),
@@ -1159,7 +1158,6 @@ fn harmonic_balance(
         },
         Balance::Krylov => 0,
     };
-    u.clone_from_slice(&uncoupled);
     let iterations = krylov(&factors, projected, model, external, u, omega)?;
     Ok(sweeps + iterations)
 }
@@ -1173,15 +1171,7 @@ fn all_motion(
     omega: f64,
 ) -> Vec<CoupledMotion> {
     (0..projected.stiffness.len())
-        .map(|e| {
-            let motion: Vec<ElementMotion> = u
-                .iter()
-                .enumerate()
-                .map(|(q, uq)| projected.element_motion(model, e, q, uq, omega))
-                .collect();
-            let angles = projected.lag_angles(e, &motion);
-            CoupledMotion { motion, angles }
-        })
+        .map(|e| projected.coupled_motion(model, e, u, omega))
         .collect()
 }
 
@@ -2797,15 +2787,25 @@ impl ProjectedAero {
         u: &[Vec<Complex64>],
         omega: f64,
     ) -> Option<CoupledMotion> {
-        (self.jacobian_harmonics > 0).then(|| {
-            let motion: Vec<ElementMotion> = u
-                .iter()
-                .enumerate()
-                .map(|(q, uq)| self.element_motion(model, e, q, uq, omega))
-                .collect();
-            let angles = self.lag_angles(e, &motion);
-            CoupledMotion { motion, angles }
-        })
+        (self.jacobian_harmonics > 0).then(|| self.coupled_motion(model, e, u, omega))
+    }
+
+    /// The motion of the response `u` (harmonics 0..=n) at element e's
+    /// quadrature points with its angle harmonics.
+    fn coupled_motion(
+        &self,
+        model: &BeamModel,
+        e: usize,
+        u: &[Vec<Complex64>],
+        omega: f64,
+    ) -> CoupledMotion {
+        let motion: Vec<ElementMotion> = u
+            .iter()
+            .enumerate()
+            .map(|(q, uq)| self.element_motion(model, e, q, uq, omega))
+            .collect();
+        let angles = self.lag_angles(e, &motion);
+        CoupledMotion { motion, angles }
     }
 
     /// The angle harmonics of the motion at element e's quadrature points
