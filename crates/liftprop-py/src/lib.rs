@@ -14,6 +14,13 @@
 mod convert;
 mod results;
 
+// The Rust side's allocations (about two thousand short-lived buffers per
+// design point) through mimalloc's thread-local free lists: cheaper than
+// the system allocator, and the batch's rayon threads do not contend for
+// one heap. Python's own objects keep Python's allocator.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 

@@ -1,6 +1,11 @@
 //! The banded solves behind every analysis stage: a blade of 20 Timoshenko
 //! elements has 120 free DOFs and half-bandwidth 11 (two nodes of 6 DOFs).
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

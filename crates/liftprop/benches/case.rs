@@ -1,6 +1,11 @@
 //! Reading a case: parse, validate and derive, the fixed cost in front of
 //! every analysis (and of every point of a parameter sweep).
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 use std::path::Path;
 

@@ -3,6 +3,11 @@
 //! assembly, about a given steady aeroelastic state and its modes; and the
 //! damped aeroelastic modes and the complete pipeline.
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

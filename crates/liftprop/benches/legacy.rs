@@ -5,6 +5,11 @@
 //! bench binary's `cost` mode instead: N repetitions of one of them after
 //! the common set-up, for instruction counts under callgrind (README).
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group};

@@ -2,6 +2,11 @@
 //! eigensolution) and a Campbell sweep. Target (docs/performance.md): the lowest 10
 //! modes of a 20-element blade in ≤ 1 ms.
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

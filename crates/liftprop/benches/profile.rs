@@ -23,6 +23,11 @@
 //! results of a few design points to full precision (to compare a speed-up
 //! against the code before it).
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 use std::time::Instant;
 

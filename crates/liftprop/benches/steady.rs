@@ -1,6 +1,11 @@
 //! The rigid steady state of the example (blade element theory with the
 //! uniform inflow of (28), 40 sections, XFOIL polars), and polar loading.
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -3,6 +3,11 @@
 //! neighbour, and the throughput of a sweep of operating points of the
 //! example (v∞ × α_H × rpm) on 1 and 2 threads.
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -3,6 +3,11 @@
 //! quasi-steady and with R. T. Jones's aerodynamic states
 //! (`analysis.unsteady = "jones"`, issue 18: target ≤ 0.25 s).
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -2,6 +2,11 @@
 //! aerodynamics (issue 18, item 7: the complete harmonic result with
 //! `theodorsen` ≤ 0.4 ms), beside the quasi-steady ones.
 
+// The allocator of the `liftprop` binary and of the Python module, so that
+// the figures are theirs.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
