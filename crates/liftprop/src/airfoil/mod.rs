@@ -219,6 +219,9 @@ pub struct Polar {
     /// by side (they share their knots): one search and one cubic Hermite
     /// basis for all three, the same arithmetic as [`Akima::eval_in`].
     packed: Vec<[f64; 6]>,
+    /// (n − 1)/(α_max − α_min), 1/rad: the knot index per radian of a
+    /// uniform table, the first guess of the knot search.
+    knots_per_rad: f64,
     upper: Viterna,
     lower: Viterna,
 }
@@ -274,6 +277,7 @@ impl Polar {
             cd,
             cm,
             packed,
+            knots_per_rad: (n - 1) as f64 / (hi - lo),
             upper,
             lower,
             table,
@@ -293,6 +297,29 @@ impl Polar {
         -0.25 * (cl * a.cos() + cd * a.sin())
     }
 
+    /// The last knot k ≤ n − 2 with α_k ≤ `a`, for α_0 < `a` < α_{n−1}:
+    /// what `partition_point` gives, found from the knot a uniform table
+    /// would have there. XFOIL sweeps α in even steps (a few unconverged
+    /// angles missing), so the guess is the knot or next to it, where the
+    /// bisection of a 100-angle table takes seven steps of unpredictable
+    /// branches; an uneven table falls back to the bisection.
+    fn knot_below(&self, a: f64) -> usize {
+        let x = &self.table.alpha;
+        let n = x.len();
+        // `as` saturates: a NaN or negative product gives 0.
+        let mut k = (((a - x[0]) * self.knots_per_rad) as usize).min(n - 2);
+        for _ in 0..4 {
+            if x[k] > a {
+                k -= 1;
+            } else if x[k + 1] <= a {
+                k += 1;
+            } else {
+                return k;
+            }
+        }
+        x.partition_point(|&xi| xi <= a).clamp(1, n - 1) - 1
+    }
+
     /// (c_l, c_d, c_m) and their α-derivatives at `a` within the table's
     /// range: the three Akima splines evaluated as [`Akima::eval_in`] does
     /// (bit for bit), with one search and one Hermite basis.
@@ -310,7 +337,7 @@ impl Polar {
         if a >= x[n - 1] {
             return at_knot(n - 1, a == x[n - 1]);
         }
-        let k = x.partition_point(|&xi| xi <= a).clamp(1, n - 1) - 1;
+        let k = self.knot_below(a);
         let h = x[k + 1] - x[k];
         let s = (a - x[k]) / h;
         let s2 = s * s;
@@ -963,6 +990,51 @@ mod tests {
         let (a0, a1) = ((-2.0f64).to_radians(), 6.0f64.to_radians());
         let s = (m.coefficients(a1, 4.0e5, 0.0).cl - m.coefficients(a0, 4.0e5, 0.0).cl) / (a1 - a0);
         assert!((5.9..7.0).contains(&s), "mean c_lα = {s}");
+    }
+
+    /// The guessed knot search finds the knot of the bisection
+    /// (`partition_point`, the oracle) at every knot, just beside it and
+    /// between knots, on every built-in table and on an uneven one (where
+    /// the guess is far off and the bisection takes over).
+    #[test]
+    fn knot_search_agrees_with_bisection() {
+        let bisection =
+            |x: &[f64], a: f64| x.partition_point(|&xi| xi <= a).clamp(1, x.len() - 1) - 1;
+        let mut polars: Vec<Polar> = builtin::NAMES
+            .iter()
+            .flat_map(|name| builtin::polar_files(name).unwrap().iter())
+            .map(|f| Polar::new(xfoil::parse(f.text, f.name).unwrap(), f.name).unwrap())
+            .collect();
+        // Uneven: 1° steps with a cluster of 0.01° steps near stall.
+        let mut alpha: Vec<f64> = (-10..=8).map(|d| f64::from(d).to_radians()).collect();
+        alpha.extend((1..=50).map(|i| (8.0 + 0.01 * f64::from(i)).to_radians()));
+        alpha.extend((9..=15).map(|d| f64::from(d).to_radians()));
+        let m = alpha.len();
+        let table = PolarTable {
+            alpha: alpha.clone(),
+            cl: alpha.iter().map(|a| 6.0 * a).collect(),
+            cd: vec![0.01; m],
+            cm: vec![-0.05; m],
+            reynolds: 1e5,
+            mach: 0.0,
+        };
+        polars.push(Polar::new(table, "uneven").unwrap());
+        let mut checked = 0;
+        for p in &polars {
+            let x = &p.table.alpha;
+            let n = x.len();
+            for k in 0..n - 1 {
+                let mid = 0.5 * (x[k] + x[k + 1]);
+                for a in [x[k], x[k].next_up(), mid, x[k + 1].next_down()] {
+                    if a > x[0] && a < x[n - 1] {
+                        assert_eq!(p.knot_below(a), bisection(x, a), "α = {a}");
+                        checked += 1;
+                    }
+                }
+            }
+            assert_eq!(p.knot_below(f64::NAN), bisection(x, f64::NAN));
+        }
+        assert!(checked > 1000, "{checked}");
     }
 
     #[test]
