@@ -246,6 +246,15 @@ struct ElementCache {
     /// (row, column, value): there each unit field couples only a few DOFs,
     /// so K_G(σ) u is far cheaper there (see [`BeamModel::geometric_force`]).
     k_geometric_local: [Vec<(u8, u8, f64)>; STRESS_BASIS],
+    /// The entries of `k_geometric_local` regrouped by row: row a's are
+    /// `k_geometric_rows[row_ends[a - 1]..row_ends[a]]` as (unit field,
+    /// column, value), in the order of the field-major lists (field by
+    /// field, columns ascending), so that a row's sum is formed in a
+    /// register with the same terms in the same order (bit for bit the
+    /// field-major loop's, whose accumulations of different rows are
+    /// independent).
+    k_geometric_rows: Vec<(u8, u8, f64)>,
+    k_geometric_row_ends: [u16; 12],
     /// The map from the element's DOFs (blade frame) to the resultants of
     /// the linear strains: mean axial force, torque, and the bending moments
     /// about c and n at both ends (rows of [`ElementStress`] in that order: N̄, M₁,
@@ -570,6 +579,25 @@ fn add_triple<const R: usize>(
             }
         }
     }
+}
+
+/// The field-major entry lists of the unit fields regrouped by row (see
+/// `ElementCache::k_geometric_rows`): the entries and each row's end.
+fn rows_of(fields: &[Vec<(u8, u8, f64)>; STRESS_BASIS]) -> (Vec<(u8, u8, f64)>, [u16; 12]) {
+    let mut rows = Vec::with_capacity(fields.iter().map(Vec::len).sum());
+    let mut ends = [0u16; 12];
+    for (a, end) in ends.iter_mut().enumerate() {
+        for (k, entries) in fields.iter().enumerate() {
+            rows.extend(
+                entries
+                    .iter()
+                    .filter(|&&(row, _, _)| row as usize == a)
+                    .map(|&(_, b, v)| (k as u8, b, v)),
+            );
+        }
+        *end = rows.len() as u16;
+    }
+    (rows, ends)
 }
 
 impl Element {
@@ -1096,6 +1124,8 @@ impl BeamModel {
                         }
                         entries
                     }),
+                    k_geometric_rows: Vec::new(),
+                    k_geometric_row_ends: [0; 12],
                     // Columns in the blade frame: B_local T.
                     stress_map: local_map.map(|row| {
                         let mut g = [0.0; 12];
@@ -1115,6 +1145,12 @@ impl BeamModel {
                     load_matrix: [[0.0; 8]; 12],
                     gauss_shapes: GAUSS.map(|(xi, _)| el.shape_at(xi).0),
                 }
+            })
+            .map(|mut c: ElementCache| {
+                let (rows, ends) = rows_of(&c.k_geometric_local);
+                c.k_geometric_rows = rows;
+                c.k_geometric_row_ends = ends;
+                c
             })
             .collect();
         let empty = BandMatrix::zeros(0, 0, 0);
@@ -1245,36 +1281,80 @@ impl BeamModel {
     /// K_G (for repeated internal-force evaluations).
     pub fn geometric_force(&self, stress: &Stress, u: &[f64]) -> Vec<f64> {
         let mut f = vec![0.0; self.dofs()];
+        self.geometric_force_into(stress, u, &mut f);
+        f
+    }
+
+    /// [`Self::geometric_force`] written into `f` (overwritten), so that
+    /// repeated evaluations reuse one buffer.
+    pub fn geometric_force_into(&self, stress: &Stress, u: &[f64], f: &mut [f64]) {
+        assert_eq!(f.len(), self.dofs(), "one force per free DOF");
+        f.fill(0.0);
         for (e, el) in self.elements.iter().enumerate() {
             // In the principal frame, T K_G Tᵀ being sparse there: the
             // element's DOFs turned in, the force turned back out.
             let c = stress.elements[e].coefficients();
             let ql = el.to_local(&self.element_vector(e, u));
             // Padded to 16 and indexed `& 15`: provably in bounds, so the
-            // inner loop has no bounds checks (the entries are < 12; the
-            // same products in the same order).
+            // inner loops have no bounds checks (the entries are < 12).
             let mut q16 = [0.0; 16];
             q16[..12].copy_from_slice(&ql);
-            let mut f16 = [0.0; 16];
-            for (ck, entries) in c.iter().zip(&self.cache[e].k_geometric_local) {
-                // Unit fields without stress cost nothing (the transient
-                // passes the change of the axial force only).
-                if *ck == 0.0 {
-                    continue;
+            let cache = &self.cache[e];
+            let fl: [f64; 12] = if c.iter().all(|&ck| ck != 0.0) {
+                // Row by row, each sum in a register: the terms and their
+                // order per row are those of the field-major loop below
+                // (bit-identical), without a store and reload per term.
+                let mut c16 = [0.0; 16];
+                c16[..STRESS_BASIS].copy_from_slice(&c);
+                let rows = &cache.k_geometric_rows;
+                let mut begin = 0;
+                std::array::from_fn(|a| {
+                    let end = cache.k_geometric_row_ends[a] as usize;
+                    let mut acc = 0.0;
+                    for &(k, b, v) in &rows[begin..end] {
+                        acc += c16[(k & 15) as usize] * v * q16[(b & 15) as usize];
+                    }
+                    begin = end;
+                    acc
+                })
+            } else {
+                let mut f16 = [0.0; 16];
+                for (ck, entries) in c.iter().zip(&cache.k_geometric_local) {
+                    // Unit fields without stress cost nothing (the transient
+                    // passes the change of the axial force only).
+                    if *ck == 0.0 {
+                        continue;
+                    }
+                    for &(a, b, v) in entries {
+                        f16[(a & 15) as usize] += ck * v * q16[(b & 15) as usize];
+                    }
                 }
-                for &(a, b, v) in entries {
-                    f16[(a & 15) as usize] += ck * v * q16[(b & 15) as usize];
-                }
-            }
-            let fl: [f64; 12] = std::array::from_fn(|k| f16[k]);
+                std::array::from_fn(|k| f16[k])
+            };
             let fe = el.to_global_vector(&fl);
-            for (a, ia) in Self::element_dofs(el).iter().enumerate() {
-                if let Some(i) = *ia {
-                    f[i] += fe[a];
-                }
+            self.scatter_add(el, &fe, f);
+        }
+    }
+
+    /// f += the element vector `fe` (blade frame) on the element's free DOFs.
+    fn scatter_add(&self, el: &Element, fe: &[f64; 12], f: &mut [f64]) {
+        let [a, b] = el.nodes;
+        if b == a + 1 {
+            // Consecutive free DOFs (the clamped root's six left out).
+            let (first, skip) = match dof_index(a, 0) {
+                Some(first) => (first, 0),
+                None => (0, NODE_DOFS),
+            };
+            for (fi, v) in f[first..first + 12 - skip].iter_mut().zip(&fe[skip..]) {
+                *fi += v;
+            }
+            return;
+        }
+        for (a, ia) in Self::element_dofs(el).iter().enumerate() {
+            if let Some(i) = *ia {
+                f[i] += fe[a];
             }
         }
-        f
     }
 
     /// Element geometric stiffness (blade frame) from the cached unit fields.
@@ -1556,7 +1636,18 @@ impl BeamModel {
 
     /// Element DOFs (blade frame) of a free-DOF vector; the root's are zero.
     pub fn element_vector(&self, e: usize, u: &[f64]) -> [f64; 12] {
-        let map = Self::element_dofs(&self.elements[e]);
+        let el = &self.elements[e];
+        let [a, b] = el.nodes;
+        if b == a + 1 {
+            // Consecutive free DOFs: one slice (the clamped root's zero).
+            let mut out = [0.0; 12];
+            match dof_index(a, 0) {
+                Some(first) => out.copy_from_slice(&u[first..first + 12]),
+                None => out[NODE_DOFS..].copy_from_slice(&u[..NODE_DOFS]),
+            }
+            return out;
+        }
+        let map = Self::element_dofs(el);
         std::array::from_fn(|j| map[j].map_or(0.0, |i| u[i]))
     }
 
@@ -1671,8 +1762,10 @@ impl BeamModel {
         prepared: &PreparedStatic,
         stress: &Stress,
     ) -> Result<BandLu<f64>, BeamError> {
-        let mut k = prepared.k0.clone();
-        add_into(&mut k, &self.geometric_stiffness(stress));
+        // K_G + k0 in K_G's own storage (no copy of k0): the same sums as
+        // k0 + K_G, addition being commutative.
+        let mut k = self.geometric_stiffness(stress);
+        add_into(&mut k, &prepared.k0);
         Ok(k.lu()?)
     }
 
@@ -1730,6 +1823,8 @@ impl BeamModel {
         };
         let mut residual = f64::INFINITY;
         let mut last_step = f64::INFINITY;
+        let mut kgu = vec![0.0; self.dofs()];
+        let mut du = vec![0.0; self.dofs()];
         let mut renew = false;
         let mut slow = false;
         for it in 1..=options.max_iterations {
@@ -1738,13 +1833,10 @@ impl BeamModel {
             }
             // The unbalanced force F − K(σ(u)) u, solved with the tangent.
             let k0u = prepared.k0.mul_vec(&u);
-            let kgu = self.geometric_force(&stress, &u);
-            let mut du: Vec<f64> = f
-                .iter()
-                .zip(&k0u)
-                .zip(&kgu)
-                .map(|((fi, a), b)| fi - a - b)
-                .collect();
+            self.geometric_force_into(&stress, &u, &mut kgu);
+            for (((d, fi), a), b) in du.iter_mut().zip(&f).zip(&k0u).zip(&kgu) {
+                *d = fi - a - b;
+            }
             if let Some(factor) = &prepared.factor {
                 factor.solve_in_place(&mut du);
             }
@@ -2273,6 +2365,68 @@ mod tests {
         let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for (a, b) in f.iter().zip(&reference) {
             assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
+    }
+
+    /// K_G(σ) u by rows (the path taken when every unit field is stressed)
+    /// against the field-major loop over the cached entry lists written out
+    /// here (the form before the rows): bit-identical, on the loaded
+    /// example's state and on the same state with some fields unstressed
+    /// (the field-major path of `geometric_force`), and the element vectors
+    /// by slices against the DOF map.
+    #[test]
+    fn geometric_force_by_rows_is_the_field_major_sum_bit_for_bit() {
+        let (model, omega, load) = loaded_example();
+        let state = model
+            .static_equilibrium(omega, Some(&load), StaticOptions::default())
+            .unwrap();
+        let field_major = |stress: &Stress, u: &[f64]| {
+            let mut f = vec![0.0; model.dofs()];
+            for (e, el) in model.elements.iter().enumerate() {
+                let c = stress.elements[e].coefficients();
+                let ql = el.to_local(&model.element_vector(e, u));
+                let mut fl = [0.0; 12];
+                for (ck, entries) in c.iter().zip(&model.cache[e].k_geometric_local) {
+                    if *ck == 0.0 {
+                        continue;
+                    }
+                    for &(a, b, v) in entries {
+                        fl[a as usize] += ck * v * ql[b as usize];
+                    }
+                }
+                let fe = el.to_global_vector(&fl);
+                for (a, ia) in BeamModel::element_dofs(el).iter().enumerate() {
+                    if let Some(i) = *ia {
+                        f[i] += fe[a];
+                    }
+                }
+            }
+            f
+        };
+        let all = &state.stress;
+        assert!(
+            all.elements
+                .iter()
+                .all(|s| s.coefficients().iter().all(|&c| c != 0.0)),
+            "the example's state stresses every unit field (the row path)"
+        );
+        assert_eq!(
+            model.geometric_force(all, &state.u),
+            field_major(all, &state.u)
+        );
+        let mut some = all.clone();
+        for s in some.elements.iter_mut().step_by(2) {
+            s.torque = 0.0;
+            s.shear = [0.0; 2];
+        }
+        assert_eq!(
+            model.geometric_force(&some, &state.u),
+            field_major(&some, &state.u)
+        );
+        for e in 0..model.elements.len() {
+            let map = BeamModel::element_dofs(&model.elements[e]);
+            let by_map: [f64; 12] = std::array::from_fn(|j| map[j].map_or(0.0, |i| state.u[i]));
+            assert_eq!(model.element_vector(e, &state.u), by_map);
         }
     }
 

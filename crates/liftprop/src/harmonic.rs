@@ -781,6 +781,31 @@ pub fn solve(
     evaluate(case, airfoils, model, state, modes, amplitudes)
 }
 
+/// [`solve`] with the tangent stiffness K_std of the state given
+/// (`model.stiffness_about(&state.structure)`, e.g. as the natural modes
+/// were solved with it: [`crate::modal::natural_modes_and_stiffness_about`]).
+pub fn solve_with_stiffness(
+    case: &Case,
+    airfoils: &[AirfoilModel],
+    model: &BeamModel,
+    state: &SteadyElastic,
+    modes: &[Mode],
+    options: HarmonicOptions,
+    k_std: BandMatrix<f64>,
+) -> Result<HarmonicResponse, HarmonicError> {
+    let amplitudes = response_with(
+        Balance::Auto,
+        case,
+        airfoils,
+        model,
+        state,
+        modes,
+        options,
+        Some(k_std),
+    )?;
+    evaluate(case, airfoils, model, state, modes, amplitudes)
+}
+
 /// The nodal amplitudes of the harmonic response and what they were solved
 /// from: the paper's harmonic response analysis proper (section references,
 /// K_AE, C_AE, the wind-angle FFT, F̂_i and one solve per harmonic), without
@@ -881,10 +906,21 @@ pub fn response(
     modes: &[Mode],
     options: HarmonicOptions,
 ) -> Result<Amplitudes, HarmonicError> {
-    response_with(Balance::Auto, case, airfoils, model, state, modes, options)
+    response_with(
+        Balance::Auto,
+        case,
+        airfoils,
+        model,
+        state,
+        modes,
+        options,
+        None,
+    )
 }
 
-/// [`response`] with the harmonic balance solved as `balance` says.
+/// [`response`] with the harmonic balance solved as `balance` says, and
+/// K_std given (else assembled).
+#[allow(clippy::too_many_arguments)]
 fn response_with(
     balance: Balance,
     case: &Case,
@@ -893,7 +929,9 @@ fn response_with(
     state: &SteadyElastic,
     modes: &[Mode],
     options: HarmonicOptions,
+    k_std: Option<BandMatrix<f64>>,
 ) -> Result<Amplitudes, HarmonicError> {
+    let k_std = k_std.unwrap_or_else(|| model.stiffness_about(&state.structure));
     let op = &case.operating;
     let rot = &case.rotor;
     let omega = op.omega;
@@ -907,14 +945,14 @@ fn response_with(
     let rayleigh = Rayleigh::from_case(case.structure.damping, modes)?;
     if options.linearisation == Linearisation::Exact {
         return exact_response(
-            balance, case, airfoils, model, state, references, rayleigh, n, points, options,
+            balance, case, airfoils, model, state, references, rayleigh, n, points, options, k_std,
         );
     }
     let derivatives = node_derivatives(&references, rho);
     let system = DynamicSystem::of_model(
         model,
         model.mass(),
-        model.stiffness_about(&state.structure),
+        k_std,
         aero_stiffness(model, &derivatives),
         aero_damping(model, &derivatives),
         rayleigh,
@@ -989,6 +1027,7 @@ fn exact_response(
     n: usize,
     points: usize,
     options: HarmonicOptions,
+    k_std: BandMatrix<f64>,
 ) -> Result<Amplitudes, HarmonicError> {
     let op = &case.operating;
     let omega = op.omega;
@@ -1027,14 +1066,7 @@ fn exact_response(
         samples,
     );
     let (k_ae, c_ae) = projected.mean_matrices(model);
-    let system = DynamicSystem::of_model(
-        model,
-        model.mass(),
-        model.stiffness_about(&state.structure),
-        k_ae,
-        c_ae,
-        rayleigh,
-    );
+    let system = DynamicSystem::of_model(model, model.mass(), k_std, k_ae, c_ae, rayleigh);
     let unsteady =
         unsteady_correction(case, &references, &wind_angle, &inflow, n, excitation).map(|mut c| {
             c.elements = Some(project_unsteady(
@@ -2937,7 +2969,7 @@ mod tests {
                 .modes;
             let options = HarmonicOptions::from_case(&case);
             let solve = |b: Balance| {
-                response_with(b, &case, &airfoils, &model, &state, &modes, options).unwrap()
+                response_with(b, &case, &airfoils, &model, &state, &modes, options, None).unwrap()
             };
             let (gs, kr) = (solve(Balance::Auto), solve(Balance::Krylov));
             assert!(gs.coupling_sweeps > 0 && kr.coupling_sweeps > 0);

@@ -762,16 +762,30 @@ pub fn natural_modes_about(
     state: StaticSolution,
     count: usize,
 ) -> Result<ModalAnalysis, ModalError> {
+    natural_modes_and_stiffness_about(model, state, count).map(|(analysis, _)| analysis)
+}
+
+/// [`natural_modes_about`] and the tangent stiffness the modes were solved
+/// with ([`BeamModel::stiffness_about`] of the state), for a harmonic
+/// response about the same state (which then need not assemble it again).
+pub fn natural_modes_and_stiffness_about(
+    model: &BeamModel,
+    state: StaticSolution,
+    count: usize,
+) -> Result<(ModalAnalysis, BandMatrix<f64>), ModalError> {
     let omega = state.omega;
     // On the geometry of `structure.linearise_about`.
     let (k, m) = model.matrices_about(&state);
     let (modes, method) = modes_and_method(&k, &m, omega, count)?;
-    Ok(ModalAnalysis {
-        omega,
-        state,
-        modes,
-        method,
-    })
+    Ok((
+        ModalAnalysis {
+            omega,
+            state,
+            modes,
+            method,
+        },
+        k,
+    ))
 }
 
 /// One tracked mode of a Campbell diagram.

@@ -188,15 +188,25 @@ pub fn run(
         .iter()
         .map(|w| format!("steady state: {w}"))
         .collect();
-    let modes = if analysis.has_modes() {
-        modal::natural_modes_about(model, state.structure.clone(), MODE_COUNT.min(model.dofs()))?
-            .modes
+    // The tangent stiffness of the modes serves the harmonic response too.
+    let (modes, k_std) = if analysis.has_modes() {
+        let (m, k) = modal::natural_modes_and_stiffness_about(
+            model,
+            state.structure.clone(),
+            MODE_COUNT.min(model.dofs()),
+        )?;
+        (m.modes, Some(k))
     } else {
-        Vec::new()
+        (Vec::new(), None)
     };
     let options = HarmonicOptions::from_case(case);
     let (harmonic, damped) = if analysis.has_harmonic() {
-        let r = harmonic::solve(case, airfoils, model, &state, &modes, options)?;
+        let r = match k_std {
+            Some(k) => {
+                harmonic::solve_with_stiffness(case, airfoils, model, &state, &modes, options, k)?
+            }
+            None => harmonic::solve(case, airfoils, model, &state, &modes, options)?,
+        };
         let damped = crate::unsteady::damped_modes(
             &r,
             model,

@@ -217,3 +217,44 @@ fn damped_modes_match_the_dense_eigensolution() {
         assert_eq!(g.kind, *kind);
     }
 }
+
+/// The pipeline hands the tangent stiffness of the natural modes to the
+/// harmonic response (`natural_modes_and_stiffness_about`,
+/// `solve_with_stiffness`) instead of assembling it again: it is the matrix
+/// `stiffness_about` gives, on the undeformed and on the deformed geometry,
+/// and the complete harmonic result is bit for bit the one `solve`
+/// assembles its own stiffness for (paper and exact linearisations).
+#[test]
+fn the_modes_stiffness_gives_the_same_harmonic_result() {
+    for sets in [
+        vec!["analysis.linearisation=\"paper\""],
+        vec![
+            "analysis.linearisation=\"exact\"",
+            "structure.linearise_about=\"deformed\"",
+        ],
+    ] {
+        let o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+        let case = Case::example(&o).unwrap();
+        let airfoils = airfoil::load(&case).unwrap();
+        let model = liftprop::beam::BeamModel::from_case(&case);
+        let state = steady::elastic(&case, &airfoils, &model, ElasticOptions::default()).unwrap();
+        let (modal, k) =
+            modal::natural_modes_and_stiffness_about(&model, state.structure.clone(), 10).unwrap();
+        assert_eq!(k, model.stiffness_about(&state.structure), "{sets:?}");
+        let alone = modal::natural_modes_about(&model, state.structure.clone(), 10).unwrap();
+        assert_eq!(modal.modes, alone.modes, "{sets:?}");
+        let options = HarmonicOptions::from_case(&case);
+        let own = harmonic::solve(&case, &airfoils, &model, &state, &modal.modes, options).unwrap();
+        let given = harmonic::solve_with_stiffness(
+            &case,
+            &airfoils,
+            &model,
+            &state,
+            &modal.modes,
+            options,
+            k,
+        )
+        .unwrap();
+        assert!(own == given, "{sets:?}: the results differ");
+    }
+}

@@ -235,18 +235,26 @@ pub(crate) fn case_from_document(doc: &Document, base_dir: &Path) -> Result<Case
     // Values of the wrong type, all of them: each one found is removed from
     // a copy of the tree and the typing tried again, so that a file with
     // three wrong values gets three problems in one message.
-    let mut table = doc.table().clone();
+    // (The tree is copied for the removals only when a value is wrong: a
+    // sweep types a case per point.)
     let mut wrong: Vec<Problem> = Vec::new();
-    let raw: Option<RawCase> = loop {
-        match serde_path_to_error::deserialize(toml::Value::Table(table.clone())) {
-            Ok(raw) => break Some(raw),
-            Err(e) => {
+    let typed = |table: toml::Value| serde_path_to_error::deserialize::<_, RawCase>(table);
+    let raw: Option<RawCase> = match typed(toml::Value::Table(doc.table().clone())) {
+        Ok(raw) => Some(raw),
+        Err(first) => {
+            let mut table = doc.table().clone();
+            let mut e = first;
+            loop {
                 let path = e.path().to_string();
                 let key = if path == "." { String::new() } else { path };
                 let removed = wrong.len() < 100 && super::document::remove_key(&mut table, &key);
                 wrong.push(Problem::new(key, friendly(&e.into_inner().to_string())));
                 if !removed {
                     break None;
+                }
+                match typed(toml::Value::Table(table.clone())) {
+                    Ok(raw) => break Some(raw),
+                    Err(next) => e = next,
                 }
             }
         }
