@@ -35,24 +35,30 @@ impl Format {
 }
 
 /// A float in its shortest round-trip form, with an exponent outside
-/// 1e-4 ≤ |x| < 1e15 (Rust's plain form would spell out every zero).
-fn float_text(x: f64) -> String {
+/// 1e-4 ≤ |x| < 1e15 (Rust's plain form would spell out every zero),
+/// appended to `out`.
+fn push_float(out: &mut String, x: f64) {
+    use std::fmt::Write;
     let a = x.abs();
-    if a == 0.0 || (1e-4..1e15).contains(&a) {
-        format!("{x}")
+    // (Writing to a String cannot fail.)
+    let _ = if a == 0.0 || (1e-4..1e15).contains(&a) {
+        write!(out, "{x}")
     } else {
-        format!("{x:e}")
-    }
+        write!(out, "{x:e}")
+    };
 }
 
-/// One CSV field.
-fn field(c: &Cell) -> String {
+/// One CSV field, appended to `out`.
+fn push_field(out: &mut String, c: &Cell) {
     match c {
-        Cell::Float(x) => float_text(*x),
+        Cell::Float(x) => push_float(out, *x),
         Cell::Text(s) if s.contains([',', '"', '\n', '\r']) || s.is_empty() => {
-            format!("\"{}\"", s.replace('"', "\"\""))
+            out.push('"');
+            out.push_str(&s.replace('"', "\"\""));
+            out.push('"');
         }
-        other => other.to_text(),
+        Cell::Text(s) => out.push_str(s),
+        other => out.push_str(&other.to_text()),
     }
 }
 
@@ -68,7 +74,14 @@ pub fn csv_header(layout: &Layout) -> String {
 
 /// One CSV line (with its newline).
 pub fn csv_line(cells: &[Cell]) -> String {
-    let mut s = cells.iter().map(field).collect::<Vec<_>>().join(",");
+    // One string grown in place (a sweep writes a line per point).
+    let mut s = String::with_capacity(16 * cells.len() + 1);
+    for (i, c) in cells.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        push_field(&mut s, c);
+    }
     s.push('\n');
     s
 }

@@ -1266,6 +1266,12 @@ impl BeamModel {
         self.assembled.mass.clone()
     }
 
+    /// The consistent mass matrix M without a copy (for products and
+    /// factorisations that only read it).
+    pub fn mass_matrix(&self) -> &BandMatrix<f64> {
+        &self.assembled.mass
+    }
+
     /// Initial-stress (geometric) stiffness K_G of a stress state.
     pub fn geometric_stiffness(&self, stress: &Stress) -> BandMatrix<f64> {
         // The cached unit-field matrices combined straight into the band

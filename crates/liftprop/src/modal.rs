@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use crate::banded::{BandMatrix, dot};
 use crate::beam::{BeamError, BeamModel, NODE_DOFS, StaticOptions, StaticSolution};
+use crate::case::LineariseAbout;
 
 /// What kind of motion dominates a mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -774,9 +775,18 @@ pub fn natural_modes_and_stiffness_about(
     count: usize,
 ) -> Result<(ModalAnalysis, BandMatrix<f64>), ModalError> {
     let omega = state.omega;
-    // On the geometry of `structure.linearise_about`.
-    let (k, m) = model.matrices_about(&state);
-    let (modes, method) = modes_and_method(&k, &m, omega, count)?;
+    // On the geometry of `structure.linearise_about` (the undeformed one's
+    // mass read in place, not copied).
+    let deformed;
+    let (k, m) = match model.linearise_about() {
+        LineariseAbout::Undeformed => (model.stiffness_about(&state), model.mass_matrix()),
+        LineariseAbout::Deformed => {
+            let (k, m) = model.matrices_about(&state);
+            deformed = m;
+            (k, &deformed)
+        }
+    };
+    let (modes, method) = modes_and_method(&k, m, omega, count)?;
     Ok((
         ModalAnalysis {
             omega,

@@ -219,9 +219,22 @@ impl Layout {
     pub fn row(&self, flat: Vec<(String, Cell)>) -> (Vec<Cell>, Vec<String>) {
         let mut cells = vec![Cell::Null; self.columns.len()];
         let mut unknown = Vec::new();
+        // A record's names come in the layout's order (both are the same
+        // serialized form), so the column after the last one found is tried
+        // before the hash map; only with unique names, where a name has no
+        // other position.
+        let unique = self.position.len() == self.columns.len();
+        let mut next = 0;
         for (name, cell) in flat {
-            match self.position(&name) {
-                Some(i) => cells[i] = cell.into_kind(self.columns[i].kind),
+            let found = match self.columns.get(next) {
+                Some(c) if unique && c.name == name => Some(next),
+                _ => self.position(&name),
+            };
+            match found {
+                Some(i) => {
+                    cells[i] = cell.into_kind(self.columns[i].kind);
+                    next = i + 1;
+                }
                 None => unknown.push(name),
             }
         }
@@ -329,5 +342,33 @@ mod tests {
         );
         assert_eq!(Kind::Int.union(Kind::Float), Kind::Float);
         assert_eq!(Kind::Int.union(Kind::Text), Kind::Text);
+    }
+
+    /// The in-order shortcut of `Layout::row` places what the map places:
+    /// names in order, skipping columns, out of order; and with a repeated
+    /// column name every cell of that name goes to its first position (as
+    /// `Layout::new` says), even where the next column has that name.
+    #[test]
+    fn layout_rows_in_order_and_with_repeated_names() {
+        let column = |name: &str| Column {
+            name: name.into(),
+            kind: Kind::Int,
+        };
+        let layout = Layout::new(["a", "b", "c", "d"].map(column).to_vec());
+        let (cells, unknown) = layout.row(vec![
+            ("a".into(), Cell::Int(1)),
+            ("c".into(), Cell::Int(3)),
+            ("d".into(), Cell::Int(4)),
+            ("b".into(), Cell::Int(2)),
+        ]);
+        assert_eq!(cells, [1, 2, 3, 4].map(Cell::Int));
+        assert!(unknown.is_empty());
+        let repeated = Layout::new(["a", "b", "a"].map(column).to_vec());
+        let (cells, _) = repeated.row(vec![
+            ("a".into(), Cell::Int(1)),
+            ("b".into(), Cell::Int(2)),
+            ("a".into(), Cell::Int(3)),
+        ]);
+        assert_eq!(cells, [Cell::Int(3), Cell::Int(2), Cell::Null]);
     }
 }
