@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use crate::banded::{BandMatrix, dot};
 use crate::beam::{BeamError, BeamModel, NODE_DOFS, StaticOptions, StaticSolution};
+use crate::case::LineariseAbout;
 
 /// What kind of motion dominates a mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -762,16 +763,39 @@ pub fn natural_modes_about(
     state: StaticSolution,
     count: usize,
 ) -> Result<ModalAnalysis, ModalError> {
+    natural_modes_and_stiffness_about(model, state, count).map(|(analysis, _)| analysis)
+}
+
+/// [`natural_modes_about`] and the tangent stiffness the modes were solved
+/// with ([`BeamModel::stiffness_about`] of the state), for a harmonic
+/// response about the same state (which then need not assemble it again).
+pub fn natural_modes_and_stiffness_about(
+    model: &BeamModel,
+    state: StaticSolution,
+    count: usize,
+) -> Result<(ModalAnalysis, BandMatrix<f64>), ModalError> {
     let omega = state.omega;
-    // On the geometry of `structure.linearise_about`.
-    let (k, m) = model.matrices_about(&state);
-    let (modes, method) = modes_and_method(&k, &m, omega, count)?;
-    Ok(ModalAnalysis {
-        omega,
-        state,
-        modes,
-        method,
-    })
+    // On the geometry of `structure.linearise_about` (the undeformed one's
+    // mass read in place, not copied).
+    let deformed;
+    let (k, m) = match model.linearise_about() {
+        LineariseAbout::Undeformed => (model.stiffness_about(&state), model.mass_matrix()),
+        LineariseAbout::Deformed => {
+            let (k, m) = model.matrices_about(&state);
+            deformed = m;
+            (k, &deformed)
+        }
+    };
+    let (modes, method) = modes_and_method(&k, m, omega, count)?;
+    Ok((
+        ModalAnalysis {
+            omega,
+            state,
+            modes,
+            method,
+        },
+        k,
+    ))
 }
 
 /// One tracked mode of a Campbell diagram.
