@@ -49,9 +49,12 @@ pub trait Scalar:
     + Send
     + Sync
     + 'static
+    + kernels::Kernels
 {
     /// The additive identity.
     const ZERO: Self;
+    /// The multiplicative identity.
+    const ONE: Self;
     /// The size used to choose pivots: |x| for reals, |re| + |im| for complex
     /// numbers (as LAPACK does; cheaper than the modulus and as good for pivoting).
     fn pivot_size(self) -> f64;
@@ -59,6 +62,7 @@ pub trait Scalar:
 
 impl Scalar for f64 {
     const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
     fn pivot_size(self) -> f64 {
         self.abs()
     }
@@ -66,6 +70,7 @@ impl Scalar for f64 {
 
 impl Scalar for Complex64 {
     const ZERO: Self = Complex64::new(0.0, 0.0);
+    const ONE: Self = Complex64::new(1.0, 0.0);
     fn pivot_size(self) -> f64 {
         self.re.abs() + self.im.abs()
     }
@@ -268,30 +273,45 @@ impl<T: Scalar> BandMatrix<T> {
 
     /// y = A x.
     pub fn mul_vec(&self, x: &[T]) -> Vec<T> {
-        assert_eq!(x.len(), self.n, "vector length must equal the matrix order");
         let mut y = vec![T::ZERO; self.n];
-        let ldab = self.ldab();
-        let kv = self.kl + self.ku;
-        let width = self.kl + self.ku + 1;
-        for (j, &xj) in x.iter().enumerate() {
-            let lo = j.saturating_sub(self.ku);
-            let hi = (j + self.kl).min(self.n - 1);
-            // Column j's band entries, rows lo..=hi, are contiguous.
-            let start = kv + lo - j + j * ldab;
-            let len = hi - lo + 1;
-            let (col, ys) = (&self.ab[start..start + len], &mut y[lo..lo + len]);
-            // The full band of a beam (all but its first and last columns)
-            // with a length known at compile time: unrolled, about 30 %
-            // fewer instructions.
-            if len == width && width == BEAM_BAND {
-                axpy_fixed::<T, BEAM_BAND>(ys, col, xj);
-            } else {
-                for (yi, &a) in ys.iter_mut().zip(col) {
-                    *yi += a * xj;
-                }
-            }
-        }
+        self.mul_vec_into(x, &mut y);
         y
+    }
+
+    /// y = A x into a caller's buffer (its contents are overwritten): the
+    /// repeated products of an iteration without an allocation each.
+    pub fn mul_vec_into(&self, x: &[T], y: &mut [T]) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        assert_eq!(x.len(), n, "vector length must equal the matrix order");
+        assert_eq!(y.len(), n, "result length must equal the matrix order");
+        y.fill(T::ZERO);
+        let ldab = self.ldab();
+        // Column j's band entries, rows lo..=hi, are contiguous; columns
+        // ku..n − kl hold the full band, rows j − ku..=j + kl (from storage
+        // row kl): for a beam's band in one fixed-length sweep.
+        let (j0, j1) = (ku, n.saturating_sub(kl));
+        if kl + ku + 1 == BEAM_BAND && j0 < j1 {
+            // In column order (the same sums as column by column).
+            let edges = kl == ku && n > 2 * kl;
+            if edges {
+                edge_columns::<T, BEAM_HALF_BANDWIDTH, false>(y, &self.ab, x);
+            } else {
+                generic_columns(y, &self.ab, x, (kl, ku), 0..j0);
+            }
+            shifted_columns::<T, BEAM_BAND, { BEAM_BAND + 1 }>(
+                &mut y[j0 - ku..],
+                &self.ab[kl + j0 * ldab..],
+                ldab,
+                &x[j0..j1],
+            );
+            if edges {
+                edge_columns::<T, BEAM_HALF_BANDWIDTH, true>(y, &self.ab, x);
+            } else {
+                generic_columns(y, &self.ab, x, (kl, ku), j1..n);
+            }
+        } else {
+            generic_columns(y, &self.ab, x, (kl, ku), 0..n);
+        }
     }
 
     /// LU factorisation with threshold partial pivoting (row interchanges),
@@ -301,6 +321,7 @@ impl<T: Scalar> BandMatrix<T> {
         let ldab = self.ldab();
         let kv = kl + ku;
         let mut ipiv = vec![0usize; n];
+        let mut inv_diag = vec![T::ZERO; n];
         // Last column touched by the row interchanges so far.
         let mut ju = 0usize;
         let mut ku_fill = ku.min(n.saturating_sub(1));
@@ -315,10 +336,11 @@ impl<T: Scalar> BandMatrix<T> {
             // avoiding needless ones saves work; the growth per step stays
             // bounded by 1 + 1/threshold.
             let mut jp = 0;
-            let diag = ab[at(j, j)].pivot_size();
+            let column = &ab[at(j, j)..=at(j + km, j)];
+            let diag = column[0].pivot_size();
             let mut best = diag;
-            for t in 1..=km {
-                let s = ab[at(j + t, j)].pivot_size();
+            for (t, v) in column.iter().enumerate().skip(1) {
+                let s = v.pivot_size();
                 if s > best {
                     best = s;
                     jp = t;
@@ -329,7 +351,8 @@ impl<T: Scalar> BandMatrix<T> {
                 best = diag;
             }
             ipiv[j] = j + jp;
-            if best == 0.0 || !best.is_finite() {
+            // Zero, infinite or NaN (a size is never negative).
+            if !(best > 0.0 && best <= f64::MAX) {
                 return Err(SingularMatrix { column: j, n });
             }
             ju = ju.max((j + ku + jp).min(n - 1));
@@ -339,31 +362,35 @@ impl<T: Scalar> BandMatrix<T> {
                     ab.swap(at(j, c), at(j + jp, c));
                 }
             }
-            if km > 0 {
-                let piv = ab[at(j, j)];
-                for t in 1..=km {
-                    let k = at(j + t, j);
-                    ab[k] = ab[k] / piv;
-                }
-                // Rank-1 update of the trailing block. Rows j+1..=j+km of a
-                // column are contiguous in the band storage, so each column is
-                // one slice operation (no index arithmetic in the inner loop).
-                let (left, right) = ab.split_at_mut((j + 1) * ldab);
-                let mult = &left[at(j + 1, j)..=at(j + km, j)];
+            // The multipliers by one reciprocal of the pivot (as LAPACK's
+            // gbtf2), kept for the solves' back substitution: one division
+            // per column instead of km + 1 (a complex division is two).
+            let r = T::ONE / ab[at(j, j)];
+            inv_diag[j] = r;
+            if km == 0 {
+                continue;
+            }
+            T::scale(&mut ab[at(j + 1, j)..=at(j + km, j)], r);
+            // Rank-1 update of the trailing block (right-looking). Rows
+            // j+1..=j+km of a column are contiguous in the band storage, so
+            // each column is one call of the slice kernel.
+            let (left, right) = ab.split_at_mut((j + 1) * ldab);
+            let mult = &left[at(j + 1, j)..=at(j + km, j)];
+            if let Ok(mult) = <&[T; BEAM_HALF_BANDWIDTH]>::try_from(mult) {
+                // The beam's band: the multipliers and their rotations
+                // (i·l for complex) once per step in local arrays. Column
+                // c = j + 1 + t has U(j, c) at kv − 1 + t (ldab − 1) of
+                // `right`, its rows below j right after.
+                let m = *mult;
+                let im = m.map(T::rotated);
+                lu_step(right, kv - 1, ldab - 1, ju - j, &m, &im);
+            } else {
                 for c in j + 1..=ju {
                     let base = (c - j - 1) * ldab;
                     let u = right[base + kv + j - c];
                     if u != T::ZERO {
                         let first = base + kv + j + 1 - c;
-                        let d = &mut right[first..first + km];
-                        // d += l (−u) is d −= l u exactly (negation is exact).
-                        if km == BEAM_HALF_BANDWIDTH {
-                            axpy_fixed::<T, BEAM_HALF_BANDWIDTH>(d, mult, -u);
-                        } else {
-                            for (d, &l) in d.iter_mut().zip(mult) {
-                                *d -= l * u;
-                            }
-                        }
+                        T::sub_scaled(&mut right[first..first + km], mult, u);
                     }
                 }
             }
@@ -374,6 +401,7 @@ impl<T: Scalar> BandMatrix<T> {
             ku,
             ab: std::mem::take(ab),
             ipiv,
+            inv_diag,
             ku_fill,
         })
     }
@@ -387,6 +415,9 @@ pub struct BandLu<T> {
     ku: usize,
     ab: Vec<T>,
     ipiv: Vec<usize>,
+    /// 1 / U(j, j): the back substitution multiplies instead of dividing
+    /// (a division on the critical path of every row).
+    inv_diag: Vec<T>,
     /// Upper bandwidth of U actually reached (ku plus the fill-in of the
     /// row interchanges, at most kl + ku).
     ku_fill: usize,
@@ -410,36 +441,62 @@ impl<T: Scalar> BandLu<T> {
         let ldab = 2 * kl + ku + 1;
         let at = |i: usize, j: usize| kv + i - j + j * ldab;
         let ab = &self.ab;
-        // L: interchanges and multipliers, column by column.
+        // L: interchanges and multipliers, column by column; columns
+        // 0..n − kl have all kl multipliers (rows j+1..=j+kl, contiguous).
         if kl > 0 {
-            for j in 0..n.saturating_sub(1) {
+            let full = n.saturating_sub(kl);
+            let mut first = 0;
+            if kl == BEAM_HALF_BANDWIDTH {
+                unit_lower_forward::<T, BEAM_HALF_BANDWIDTH>(
+                    b,
+                    &ab[kv + 1..],
+                    ldab,
+                    full,
+                    Some(&self.ipiv),
+                );
+                first = full;
+            }
+            for j in first..n.saturating_sub(1) {
                 let km = kl.min(n - 1 - j);
                 let l = self.ipiv[j];
                 if l != j {
                     b.swap(l, j);
                 }
                 let bj = b[j];
-                // Rows j+1..=j+km of column j are contiguous.
-                let col = &ab[at(j + 1, j)..=at(j + km, j)];
-                if km == BEAM_HALF_BANDWIDTH {
-                    axpy_fixed::<T, BEAM_HALF_BANDWIDTH>(&mut b[j + 1..=j + km], col, -bj);
-                } else {
-                    for (bi, &m) in b[j + 1..=j + km].iter_mut().zip(col) {
-                        *bi -= m * bj;
-                    }
-                }
+                T::sub_scaled(
+                    &mut b[j + 1..=j + km],
+                    &ab[at(j + 1, j)..=at(j + km, j)],
+                    bj,
+                );
             }
         }
-        // U: upper triangular with the bandwidth the fill-in reached; the
-        // entries of a column above the diagonal are contiguous.
-        for j in (0..n).rev() {
-            b[j] = b[j] / ab[at(j, j)];
-            let bj = b[j];
-            let lo = j.saturating_sub(self.ku_fill);
-            let col = &ab[at(lo, j)..at(j, j)];
-            for (bi, &u) in b[lo..j].iter_mut().zip(col) {
-                *bi -= u * bj;
+        // U: upper triangular with the bandwidth w the fill-in reached; the
+        // entries of a column above the diagonal are contiguous, all w of
+        // them in columns w..n.
+        let w = self.ku_fill;
+        let generic_below = match w {
+            BEAM_HALF_BANDWIDTH => {
+                upper_backward::<T, BEAM_HALF_BANDWIDTH>(
+                    b,
+                    &ab[kv - w..],
+                    ldab,
+                    &self.inv_diag,
+                    w,
+                    n,
+                );
+                w.min(n)
             }
+            BEAM_FILLED => {
+                upper_backward::<T, BEAM_FILLED>(b, &ab[kv - w..], ldab, &self.inv_diag, w, n);
+                w.min(n)
+            }
+            _ => n,
+        };
+        for j in (0..generic_below).rev() {
+            b[j] *= self.inv_diag[j];
+            let bj = b[j];
+            let lo = j.saturating_sub(w);
+            T::sub_scaled(&mut b[lo..j], &ab[at(lo, j)..at(j, j)], bj);
         }
     }
 
@@ -470,35 +527,60 @@ pub struct BandLdlt {
 
 impl BandMatrix<f64> {
     /// LDLᵀ factorisation of this symmetric matrix (lower band, bandwidth kl).
+    ///
+    /// Right-looking (outer-product) form: at step j the pivot d_j is the
+    /// updated diagonal, column j is scaled to the multipliers l = s / d_j
+    /// and the trailing triangle takes A(i, c) −= l_i s_c for
+    /// j < c ≤ i ≤ j + bw, with s the column before the scaling (s_c =
+    /// l_c d_j). The same pivots and multipliers as the dot (left-looking)
+    /// form up to the order of the roundings; the inner loops run down
+    /// contiguous columns with independent updates instead of a chain of
+    /// dependent multiply-adds along a row.
     pub fn ldlt(&self) -> Result<BandLdlt, SingularMatrix> {
         let (n, bw) = (self.n, self.kl);
         let ld = bw + 1;
         let mut l = vec![0.0; ld * n];
         let mut d = vec![0.0; n];
         for j in 0..n {
-            for i in j..(j + bw + 1).min(n) {
-                l[(i - j) + j * ld] = self.get(i, j);
-            }
+            // Rows j..=j+bw of column j are contiguous in both layouts.
+            let m = bw.min(n - 1 - j);
+            let start = self.index(j, j);
+            l[j * ld..=j * ld + m].copy_from_slice(&self.ab[start..=start + m]);
         }
+        // The column of the generic path before its scaling.
+        let mut s = vec![0.0; bw];
         for j in 0..n {
-            // d_j = a_jj − Σ_k L(j,k)² d_k, and column j of L below the diagonal.
-            let k0 = j.saturating_sub(bw);
-            let mut dj = l[j * ld];
-            for k in k0..j {
-                let ljk = l[(j - k) + k * ld];
-                dj -= ljk * ljk * d[k];
-            }
+            let dj = l[j * ld];
             if dj == 0.0 || !dj.is_finite() {
                 return Err(SingularMatrix { column: j, n });
             }
             d[j] = dj;
             l[j * ld] = 1.0;
-            for i in j + 1..(j + bw + 1).min(n) {
-                let mut v = l[(i - j) + j * ld];
-                for k in i.saturating_sub(bw)..j {
-                    v -= l[(i - k) + k * ld] * l[(j - k) + k * ld] * d[k];
+            let m = bw.min(n - 1 - j);
+            if m == 0 {
+                continue;
+            }
+            let r = 1.0 / dj;
+            let (head, tail) = l.split_at_mut((j + 1) * ld);
+            let col = &mut head[j * ld + 1..=j * ld + m];
+            // The fixed-length step assumes the beam's column stride too.
+            if bw == BEAM_HALF_BANDWIDTH
+                && let Ok(col) = <&mut [f64; BEAM_HALF_BANDWIDTH]>::try_from(&mut *col)
+            {
+                let sj = *col;
+                *col = sj.map(|v| v * r);
+                ldlt_step(tail, col, &sj);
+            } else {
+                let s = &mut s[..m];
+                s.copy_from_slice(col);
+                for v in col.iter_mut() {
+                    *v *= r;
                 }
-                l[(i - j) + j * ld] = v / dj;
+                for (c, &sc) in s.iter().enumerate() {
+                    // Column j+1+c, rows j+1+c..=j+m: its storage from 0.
+                    let dst = &mut tail[c * ld..c * ld + m - c];
+                    <f64 as kernels::Kernels>::sub_scaled(dst, &col[c..], sc);
+                }
             }
         }
         Ok(BandLdlt { n, bw, l, d })
@@ -514,34 +596,211 @@ impl BandLdlt {
     /// Solves A x = b in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
+        assert_eq!(
+            b.len(),
+            n,
+            "right-hand side length must equal the matrix order"
+        );
         let ld = bw + 1;
-        // Columns of full length bw with a length known at compile time
-        // when the band is a beam's (about 30 % fewer instructions).
-        let fixed = bw == BEAM_HALF_BANDWIDTH;
-        for j in 0..n {
+        // Columns 0..n − bw have all bw sub-diagonal entries; for a beam's
+        // band they go through the fixed-length sweeps.
+        let full = if bw == BEAM_HALF_BANDWIDTH {
+            n.saturating_sub(bw)
+        } else {
+            0
+        };
+        if full > 0 {
+            unit_lower_forward::<f64, BEAM_HALF_BANDWIDTH>(b, &self.l[1..], ld, full, None);
+        }
+        for j in full..n {
             let bj = b[j];
             let hi = (j + bw + 1).min(n);
-            let col = &self.l[1 + j * ld..(hi - j) + j * ld];
-            if fixed && hi - j - 1 == bw {
-                axpy_fixed::<f64, BEAM_HALF_BANDWIDTH>(&mut b[j + 1..hi], col, -bj);
-            } else {
-                for (bi, &lij) in b[j + 1..hi].iter_mut().zip(col) {
-                    *bi -= lij * bj;
-                }
-            }
+            <f64 as kernels::Kernels>::sub_scaled(
+                &mut b[j + 1..hi],
+                &self.l[1 + j * ld..(hi - j) + j * ld],
+                bj,
+            );
         }
         for (bj, dj) in b.iter_mut().zip(&self.d) {
             *bj /= dj;
         }
-        for j in (0..n).rev() {
+        for j in (full..n).rev() {
             let hi = (j + bw + 1).min(n);
-            let col = &self.l[1 + j * ld..(hi - j) + j * ld];
-            b[j] -= if fixed && hi - j - 1 == bw {
-                dot_fixed::<BEAM_HALF_BANDWIDTH>(&b[j + 1..hi], col)
-            } else {
-                dot(&b[j + 1..hi], col)
-            };
+            b[j] -= dot(&b[j + 1..hi], &self.l[1 + j * ld..(hi - j) + j * ld]);
         }
+        if full > 0 {
+            unit_upper_dots::<BEAM_HALF_BANDWIDTH>(b, &self.l, full);
+        }
+    }
+}
+
+mod kernels {
+    //! The innermost operation of the band kernels, y ← y − a s, per scalar
+    //! type. Baseline x86-64 (SSE2): a packed register holds two reals, or
+    //! one complex number (re, im).
+
+    use num_complex::Complex64;
+
+    /// The per-scalar inner loops (sealed: only `f64` and [`Complex64`]).
+    pub trait Kernels: Sized {
+        /// i·a for complex numbers, a for reals: the second operand of
+        /// [`Kernels::sub_scaled_rot`], prepared once for many columns.
+        fn rotated(self) -> Self;
+        /// y ← y − a s, arrays of length N.
+        fn sub_scaled_fixed<const N: usize>(y: &mut [Self; N], a: &[Self; N], s: Self);
+        /// y ← y − a s with ia[k] = a[k].rotated() prepared by the caller.
+        fn sub_scaled_rot<const N: usize>(
+            y: &mut [Self; N],
+            a: &[Self; N],
+            ia: &[Self; N],
+            s: Self,
+        );
+        /// y ← y − a s over the shorter of the two slices.
+        fn sub_scaled(y: &mut [Self], a: &[Self], s: Self);
+        /// Two successive columns of a band product, the second one row
+        /// lower: y[k] ← y[k] − a0[k] s0 (k < N), then y[k] ← y[k] −
+        /// a1[k − 1] s1 (1 ≤ k ≤ N); M = N + 1. Each y is loaded and stored
+        /// once for both columns, the same operations in the same order as
+        /// two calls of [`Kernels::sub_scaled_fixed`].
+        fn sub_scaled_pair<const N: usize, const M: usize>(
+            y: &mut [Self; M],
+            a0: &[Self; N],
+            s0: Self,
+            a1: &[Self; N],
+            s1: Self,
+        );
+        /// y ← y r.
+        fn scale(y: &mut [Self], r: Self);
+    }
+
+    impl Kernels for f64 {
+        #[inline(always)]
+        fn rotated(self) -> Self {
+            self
+        }
+        #[inline(always)]
+        fn sub_scaled_fixed<const N: usize>(y: &mut [f64; N], a: &[f64; N], s: f64) {
+            for k in 0..N {
+                y[k] -= a[k] * s;
+            }
+        }
+        #[inline(always)]
+        fn sub_scaled_rot<const N: usize>(y: &mut [f64; N], a: &[f64; N], _: &[f64; N], s: f64) {
+            Self::sub_scaled_fixed(y, a, s);
+        }
+        #[inline(always)]
+        fn sub_scaled(y: &mut [f64], a: &[f64], s: f64) {
+            for (y, &a) in y.iter_mut().zip(a) {
+                *y -= a * s;
+            }
+        }
+        #[inline(always)]
+        fn sub_scaled_pair<const N: usize, const M: usize>(
+            y: &mut [f64; M],
+            a0: &[f64; N],
+            s0: f64,
+            a1: &[f64; N],
+            s1: f64,
+        ) {
+            debug_assert_eq!(M, N + 1);
+            y[0] -= a0[0] * s0;
+            for k in 1..N {
+                y[k] = (y[k] - a0[k] * s0) - a1[k - 1] * s1;
+            }
+            y[N] -= a1[N - 1] * s1;
+        }
+        #[inline(always)]
+        fn scale(y: &mut [f64], r: f64) {
+            for v in y {
+                *v *= r;
+            }
+        }
+    }
+
+    impl Kernels for Complex64 {
+        #[inline(always)]
+        fn rotated(self) -> Self {
+            Complex64::new(-self.im, self.re)
+        }
+        #[inline(always)]
+        fn sub_scaled_fixed<const N: usize>(
+            y: &mut [Complex64; N],
+            a: &[Complex64; N],
+            s: Complex64,
+        ) {
+            let (sv, is) = lanes(s);
+            for k in 0..N {
+                complex_entry(&mut y[k], a[k], sv, is);
+            }
+        }
+        #[inline(always)]
+        fn sub_scaled_rot<const N: usize>(
+            y: &mut [Complex64; N],
+            a: &[Complex64; N],
+            ia: &[Complex64; N],
+            s: Complex64,
+        ) {
+            // a s = s.re a + s.im (i a): two packed multiplications and one
+            // addition per entry, a and i a loaded whole (8 instructions).
+            // The same roundings as num-complex's product (a.re s.re −
+            // a.im s.im, a.re s.im + a.im s.re): s.im (−a.im) is
+            // −(a.im s.im) exactly, and the sums have the same two terms.
+            for k in 0..N {
+                y[k].re -= s.re * a[k].re + s.im * ia[k].re;
+                y[k].im -= s.re * a[k].im + s.im * ia[k].im;
+            }
+        }
+        #[inline(always)]
+        fn sub_scaled(y: &mut [Complex64], a: &[Complex64], s: Complex64) {
+            let (sv, is) = lanes(s);
+            for (y, &a) in y.iter_mut().zip(a) {
+                complex_entry(y, a, sv, is);
+            }
+        }
+        #[inline(always)]
+        fn sub_scaled_pair<const N: usize, const M: usize>(
+            y: &mut [Complex64; M],
+            a0: &[Complex64; N],
+            s0: Complex64,
+            a1: &[Complex64; N],
+            s1: Complex64,
+        ) {
+            debug_assert_eq!(M, N + 1);
+            let ((sv0, is0), (sv1, is1)) = (lanes(s0), lanes(s1));
+            complex_entry(&mut y[0], a0[0], sv0, is0);
+            for k in 1..N {
+                complex_entry(&mut y[k], a0[k], sv0, is0);
+                complex_entry(&mut y[k], a1[k - 1], sv1, is1);
+            }
+            complex_entry(&mut y[N], a1[N - 1], sv1, is1);
+        }
+        #[inline(always)]
+        fn scale(y: &mut [Complex64], r: Complex64) {
+            // y r = y.re (r.re, r.im) + y.im (−r.im, r.re), packed.
+            let (rv, ir) = lanes(r);
+            for v in y {
+                *v = Complex64::new(v.re * rv[0] + v.im * ir[0], v.re * rv[1] + v.im * ir[1]);
+            }
+        }
+    }
+
+    /// (s.re, s.im) and (0 − s.im, s.re), the two factors of
+    /// a s = a.re (s.re, s.im) + a.im (−s.im, s.re). 0 − x rather than −x:
+    /// the compiler may not turn it into a negation (the two differ in the
+    /// sign of a zero), so the product stays one packed addition; with −x
+    /// it rewrote the sum into an addition in one lane and a subtraction in
+    /// the other, which took shuffles (13 instead of 10 instructions per
+    /// entry). The result is num-complex's product but for the sign of an
+    /// exact zero.
+    #[inline(always)]
+    fn lanes(s: Complex64) -> ([f64; 2], [f64; 2]) {
+        ([s.re, s.im], [0.0 - s.im, s.re])
+    }
+
+    #[inline(always)]
+    fn complex_entry(y: &mut Complex64, a: Complex64, s: [f64; 2], is: [f64; 2]) {
+        y.re -= a.re * s[0] + a.im * is[0];
+        y.im -= a.re * s[1] + a.im * is[1];
     }
 }
 
@@ -550,22 +809,204 @@ impl BandLdlt {
 const BEAM_HALF_BANDWIDTH: usize = 11;
 /// The full band of a beam matrix, 2 · 11 + 1.
 const BEAM_BAND: usize = 2 * BEAM_HALF_BANDWIDTH + 1;
+/// The upper bandwidth of the LU factor U of a beam matrix with the
+/// largest fill-in of the row interchanges, ku + kl.
+const BEAM_FILLED: usize = 2 * BEAM_HALF_BANDWIDTH;
 
-/// y += s a for slices of length N (callers check the length); the fixed
-/// length lets the compiler unroll the loop completely. The update goes
-/// through a local copy of y: inlined into its callers, the slices lose
-/// the no-alias guarantee of separate arguments, and the compiler kept the
-/// loop scalar (a load, multiply, add and store per element); on a local
-/// array it uses packed instructions. The same operations on each element,
-/// so the same result to the last bit.
-#[inline(always)]
-fn axpy_fixed<T: Scalar, const N: usize>(y: &mut [T], a: &[T], s: T) {
-    if let (Ok(y), Ok(a)) = (<&mut [T; N]>::try_from(y), <&[T; N]>::try_from(a)) {
-        let mut t = *y;
-        for k in 0..N {
-            t[k] += a[k] * s;
+// The column sweeps below are the loops over the columns of a band with
+// the fixed length N of the beam's band. They are not inlined, so that
+// their slice arguments keep the no-alias guarantee of separate arguments:
+// the compiler then loads and stores packed pairs without runtime overlap
+// checks (inlined into a caller that reads and writes the same band it
+// could not, and kept the loops scalar); one call per sweep, not per
+// column. Each column's update is the same operation as in the generic
+// loops, so both paths give the same bits.
+
+/// y[t..t + N] ← y[t..t + N] + a[t·stride..][..N] x[t] for t < x.len():
+/// the band product's full columns (as y − a (−x), the same bits: the
+/// negation is exact), two columns at a time (M = N + 1 rows).
+#[inline(never)]
+fn shifted_columns<T: Scalar, const N: usize, const M: usize>(
+    y: &mut [T],
+    a: &[T],
+    stride: usize,
+    x: &[T],
+) {
+    let pairs = x.len() / 2;
+    for p in 0..pairs {
+        let t = 2 * p;
+        let (Ok(yt), Ok(a0), Ok(a1)) = (
+            <&mut [T; M]>::try_from(&mut y[t..t + M]),
+            <&[T; N]>::try_from(&a[t * stride..t * stride + N]),
+            <&[T; N]>::try_from(&a[(t + 1) * stride..(t + 1) * stride + N]),
+        ) else {
+            return;
+        };
+        T::sub_scaled_pair(yt, a0, -x[t], a1, -x[t + 1]);
+    }
+    if x.len() % 2 == 1 {
+        let t = x.len() - 1;
+        if let (Ok(yt), Ok(at)) = (
+            <&mut [T; N]>::try_from(&mut y[t..t + N]),
+            <&[T; N]>::try_from(&a[t * stride..t * stride + N]),
+        ) {
+            T::sub_scaled_fixed(yt, at, -x[t]);
         }
-        *y = t;
+    }
+}
+
+/// The band product's columns `cols` of any length (rows
+/// j − ku..=j + kl within 0..n), y += A(.., j) x_j, as y − a (−x_j).
+#[inline(never)]
+fn generic_columns<T: Scalar>(
+    y: &mut [T],
+    ab: &[T],
+    x: &[T],
+    (kl, ku): (usize, usize),
+    cols: std::ops::Range<usize>,
+) {
+    let (n, ldab, kv) = (y.len(), 2 * kl + ku + 1, kl + ku);
+    for j in cols {
+        let lo = j.saturating_sub(ku);
+        let hi = (j + kl).min(n - 1);
+        let start = kv + lo - j + j * ldab;
+        let len = hi - lo + 1;
+        T::sub_scaled(&mut y[lo..lo + len], &ab[start..start + len], -x[j]);
+    }
+}
+
+/// The band product's first K columns (`LAST` false) or its last K ones
+/// for a band of K sub- and K super-diagonals (n ≥ 2 K + 1): column q < K
+/// has rows 0..=q + K, column n − K + q rows n − 2 K + q..n, lengths known
+/// at compile time once the loop over q is unrolled; the same operations
+/// as [`generic_columns`].
+#[inline(never)]
+fn edge_columns<T: Scalar, const K: usize, const LAST: bool>(y: &mut [T], ab: &[T], x: &[T]) {
+    let n = y.len();
+    let (ldab, kv) = (3 * K + 1, 2 * K);
+    if n < 2 * K + 1 {
+        return;
+    }
+    for q in 0..K {
+        let (j, lo, len) = if LAST {
+            (n - K + q, n - 2 * K + q, 2 * K - q)
+        } else {
+            (q, 0, q + K + 1)
+        };
+        let start = kv + lo - j + j * ldab;
+        let (ys, a) = (&mut y[lo..lo + len], &ab[start..start + len]);
+        for (y, &a) in ys.iter_mut().zip(a) {
+            *y -= a * -x[j];
+        }
+    }
+}
+
+/// The rank-1 update of one LU step for `count` columns: the column t has
+/// U(j, c) at `u0 + t·stride` and the N rows below it right after, each
+/// less l U(j, c) (skipped for a zero U(j, c), a fill-in position not
+/// reached); `ia` = i·l for complex scalars.
+#[inline(never)]
+fn lu_step<T: Scalar, const N: usize>(
+    band: &mut [T],
+    u0: usize,
+    stride: usize,
+    count: usize,
+    l: &[T; N],
+    il: &[T; N],
+) {
+    for t in 0..count {
+        let p = u0 + t * stride;
+        let u = band[p];
+        if u != T::ZERO
+            && let Ok(d) = <&mut [T; N]>::try_from(&mut band[p + 1..p + 1 + N])
+        {
+            T::sub_scaled_rot(d, l, il, u);
+        }
+    }
+}
+
+/// Forward substitution with a unit lower band of N sub-diagonals stored
+/// by columns, `stride` apart (column t's sub-diagonal entries at
+/// a[t·stride..][..N]), for the columns t < count, with the row
+/// interchanges `ipiv` of an LU (t ↔ ipiv[t] before column t) if given.
+#[inline(never)]
+fn unit_lower_forward<T: Scalar, const N: usize>(
+    b: &mut [T],
+    a: &[T],
+    stride: usize,
+    count: usize,
+    ipiv: Option<&[usize]>,
+) {
+    for t in 0..count {
+        if let Some(&p) = ipiv.and_then(|ip| ip.get(t))
+            && p != t
+        {
+            b.swap(p, t);
+        }
+        let bt = b[t];
+        let (Ok(y), Ok(l)) = (
+            <&mut [T; N]>::try_from(&mut b[t + 1..t + 1 + N]),
+            <&[T; N]>::try_from(&a[t * stride..t * stride + N]),
+        ) else {
+            return;
+        };
+        T::sub_scaled_fixed(y, l, bt);
+    }
+}
+
+/// Back substitution with the columns j = hi − 1 down to lo of an upper
+/// band of N super-diagonals: b[j] ← b[j] / U(j, j) (by its reciprocal),
+/// then b[j − N..j] less U(j − N..j, j) b[j]; column j's entries above the
+/// diagonal at a[j·stride..][..N].
+#[inline(never)]
+fn upper_backward<T: Scalar, const N: usize>(
+    b: &mut [T],
+    a: &[T],
+    stride: usize,
+    inv_diag: &[T],
+    lo: usize,
+    hi: usize,
+) {
+    for j in (lo..hi).rev() {
+        b[j] *= inv_diag[j];
+        let bj = b[j];
+        let (Ok(y), Ok(u)) = (
+            <&mut [T; N]>::try_from(&mut b[j - N..j]),
+            <&[T; N]>::try_from(&a[j * stride..j * stride + N]),
+        ) else {
+            return;
+        };
+        T::sub_scaled_fixed(y, u, bj);
+    }
+}
+
+/// The trailing update of a right-looking LDLᵀ step for a band of N
+/// sub-diagonals: columns c < N of `tail` (the next columns, N + 1 apart),
+/// rows c..N less l[c..] s_c.
+#[inline(never)]
+fn ldlt_step<const N: usize>(tail: &mut [f64], l: &[f64; N], s: &[f64; N]) {
+    let ld = N + 1;
+    let Some(tail) = tail.get_mut(..N * ld) else {
+        return;
+    };
+    for c in 0..N {
+        let sc = s[c];
+        let dst = &mut tail[c * ld..c * ld + N - c];
+        for (v, &lr) in dst.iter_mut().zip(&l[c..]) {
+            *v -= lr * sc;
+        }
+    }
+}
+
+/// The back substitution with Lᵀ of an LDLᵀ of N sub-diagonals for the
+/// rows j = hi − 1 down to 0: b[j] less the dot of column j of L below the
+/// diagonal (at l[1 + j·(N + 1)..][..N]) with b[j + 1..=j + N].
+#[inline(never)]
+fn unit_upper_dots<const N: usize>(b: &mut [f64], l: &[f64], hi: usize) {
+    let ld = N + 1;
+    for j in (0..hi).rev() {
+        let col = &l[1 + j * ld..1 + j * ld + N];
+        b[j] -= dot_fixed::<N>(&b[j + 1..j + 1 + N], col);
     }
 }
 
@@ -859,6 +1300,222 @@ mod tests {
         let back = c.lu().unwrap().solve(&cz);
         for (p, e) in back.iter().zip(&z) {
             assert!((p - e).norm() <= 1e-9, "{p} vs {e}");
+        }
+    }
+
+    /// The band product by columns in column order, as the kernels must
+    /// compute it (the oracle for bit-identical results).
+    fn product_by_columns<T: Scalar>(a: &BandMatrix<T>, x: &[T]) -> Vec<T> {
+        let n = a.n();
+        let mut y = vec![T::ZERO; n];
+        for (j, &xj) in x.iter().enumerate() {
+            for (i, yi) in y.iter_mut().enumerate() {
+                if a.in_band(i, j) {
+                    *yi += a.get(i, j) * xj;
+                }
+            }
+        }
+        y
+    }
+
+    /// Shapes for the fixed-length paths and around them: the beam's band
+    /// at the smallest order with a full column (n = 2·11 + 1) and above,
+    /// an odd and an even number of full columns (the product takes them
+    /// in pairs), the full band of 23 with kl ≠ ku (no edge kernel) and
+    /// bands next to the beam's.
+    const BEAM_SHAPES: &[(usize, usize, usize)] = &[
+        (12, 11, 11),
+        (23, 11, 11),
+        (24, 11, 11),
+        (25, 11, 11),
+        (126, 11, 11),
+        (127, 11, 11),
+        (40, 12, 10),
+        (40, 10, 12),
+        (40, 11, 10),
+        (40, 10, 11),
+        (40, 12, 12),
+    ];
+
+    /// mul_vec and mul_vec_into against the column-by-column product,
+    /// exactly (the same products summed in the same order), real and
+    /// complex, for the beam's band (first, interior and last columns) and
+    /// the others; mul_vec_into overwrites a used buffer.
+    #[test]
+    fn band_product_is_the_column_order_product_exactly() {
+        let mut rng = Rng(0x51ED_2701);
+        for &(n, kl, ku) in BEAM_SHAPES.iter().chain(SHAPES) {
+            let a = random_band(&mut rng, n, kl, ku, |r| r.uniform());
+            let x: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let expected = product_by_columns(&a, &x);
+            assert_eq!(a.mul_vec(&x), expected, "real, n {n} kl {kl} ku {ku}");
+            let mut y = vec![7.0; n];
+            a.mul_vec_into(&x, &mut y);
+            assert_eq!(y, expected);
+            let c = random_band(&mut rng, n, kl, ku, |r| {
+                Complex64::new(r.uniform(), r.uniform())
+            });
+            let z: Vec<Complex64> = (0..n)
+                .map(|_| Complex64::new(rng.uniform(), rng.uniform()))
+                .collect();
+            assert_eq!(
+                c.mul_vec(&z),
+                product_by_columns(&c, &z),
+                "complex, n {n} kl {kl} ku {ku}"
+            );
+        }
+    }
+
+    /// A beam-band matrix (kl = ku = 11), diagonally dominant (diagonal
+    /// 30 + u, 22 entries u off it) but for one forced row interchange
+    /// (j, j + t): A(j + t, j) = 3000 (the diagonal 30 is below the 0.1
+    /// threshold of it), and A(j, j + t) = 30, A(j + t, j + t) = 1, so that
+    /// row j lands dominant at j + t and no other interchange follows.
+    /// U then reaches j + ku + t: ku_fill = ku + t.
+    fn forced_pivot<T: Scalar>(
+        rng: &mut Rng,
+        n: usize,
+        forced: Option<(usize, usize)>,
+        make: impl Fn(&mut Rng) -> T,
+        lift: impl Fn(f64) -> T,
+    ) -> BandMatrix<T> {
+        let k = BEAM_HALF_BANDWIDTH;
+        let mut a = random_band(rng, n, k, k, make);
+        for j in 0..n {
+            a.add(j, j, lift(30.0));
+        }
+        if let Some((j, t)) = forced {
+            a.set(j + t, j, lift(3000.0));
+            a.set(j, j + t, lift(30.0));
+            a.set(j + t, j + t, lift(1.0));
+        }
+        a
+    }
+
+    fn dense_solve_real(a: &BandMatrix<f64>, b: &[f64]) -> Vec<f64> {
+        let n = a.n();
+        let dense = Mat::<f64>::from_fn(n, n, |i, j| a.get(i, j));
+        let rhs = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+        let x = dense.partial_piv_lu().solve(&rhs);
+        (0..n).map(|i| x[(i, 0)]).collect()
+    }
+
+    fn dense_solve_complex(a: &BandMatrix<Complex64>, b: &[Complex64]) -> Vec<Complex64> {
+        let n = a.n();
+        let dense = Mat::<faer::c64>::from_fn(n, n, |i, j| {
+            let v = a.get(i, j);
+            faer::c64::new(v.re, v.im)
+        });
+        let rhs = Mat::<faer::c64>::from_fn(n, 1, |i, _| faer::c64::new(b[i].re, b[i].im));
+        let x = dense.partial_piv_lu().solve(&rhs);
+        (0..n)
+            .map(|i| Complex64::new(x[(i, 0)].re, x[(i, 0)].im))
+            .collect()
+    }
+
+    /// The LU of the beam's band through its fixed-length update and
+    /// solves, with the three widths of U the back substitution treats
+    /// apart — no interchange (ku_fill 11, fixed), an interchange of rows
+    /// 5 and 8 (14, generic), of rows 0 and 11 (22, fixed) — real and
+    /// complex, against faer's dense LU (the oracle), relative to the
+    /// largest |x|.
+    #[test]
+    fn beam_band_lu_with_forced_pivots_matches_dense_lu() {
+        let mut rng = Rng(0x00B1_ADE5);
+        for n in [23, 60, 126] {
+            for (forced, fill) in [(None, 11), (Some((5, 3)), 14), (Some((0, 11)), 22)] {
+                let a = forced_pivot(&mut rng, n, forced, |r| r.uniform(), |v| v);
+                let b: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+                let lu = a.clone().lu().unwrap();
+                assert_eq!(lu.ku_fill, fill, "n {n}");
+                let (x, xd) = (lu.solve(&b), dense_solve_real(&a, &b));
+                let scale = xd.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                for (p, q) in x.iter().zip(&xd) {
+                    assert!(
+                        (p - q).abs() <= 1e-12 * scale,
+                        "n {n} fill {fill}: {p} vs {q}"
+                    );
+                }
+                let c = forced_pivot(
+                    &mut rng,
+                    n,
+                    forced,
+                    |r| Complex64::new(r.uniform(), r.uniform()),
+                    |v| Complex64::new(v, 0.0),
+                );
+                let z: Vec<Complex64> = (0..n)
+                    .map(|_| Complex64::new(rng.uniform(), rng.uniform()))
+                    .collect();
+                let lu = c.clone().lu().unwrap();
+                assert_eq!(lu.ku_fill, fill, "n {n}");
+                let (x, xd) = (lu.solve(&z), dense_solve_complex(&c, &z));
+                let scale = xd.iter().fold(1.0_f64, |m, v| m.max(v.norm()));
+                for (p, q) in x.iter().zip(&xd) {
+                    assert!(
+                        (p - q).norm() <= 1e-12 * scale,
+                        "n {n} fill {fill}: {p} vs {q}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A symmetric indefinite band, diagonally dominant (so that LDLᵀ
+    /// without pivoting is stable): diagonal ±(5 + 5 u), off-diagonal
+    /// entries 0.2 u (at most 24 of them, |row sum| ≤ 4.8).
+    fn indefinite_band(rng: &mut Rng, n: usize, bw: usize) -> BandMatrix<f64> {
+        let mut a = BandMatrix::<f64>::zeros(n, bw, bw);
+        for j in 0..n {
+            let sign = if rng.uniform() < -0.2 { -1.0 } else { 1.0 };
+            a.set(j, j, sign * (7.5 + 2.5 * rng.uniform()));
+            for i in j + 1..(j + bw + 1).min(n) {
+                let v = 0.2 * rng.uniform();
+                a.set(i, j, v);
+                a.set(j, i, v);
+            }
+        }
+        a
+    }
+
+    /// LDLᵀ of symmetric indefinite bands through the fixed-length path
+    /// (bw = 11: first, interior and last columns) and the generic one
+    /// (bw 5, 10, 12, a dense 25 × 25): the negative pivots count the
+    /// negative eigenvalues that faer's dense symmetric eigensolver finds
+    /// (Sylvester's law of inertia), and the solutions match faer's dense
+    /// LU.
+    #[test]
+    fn indefinite_ldlt_inertia_and_solution_match_dense_ones() {
+        let mut rng = Rng(0x001D_E7F1);
+        for &(n, bw) in &[
+            (12, 11),
+            (23, 11),
+            (24, 11),
+            (60, 11),
+            (126, 11),
+            (40, 5),
+            (40, 10),
+            (40, 12),
+            (25, 24),
+        ] {
+            let a = indefinite_band(&mut rng, n, bw);
+            let dense = Mat::<f64>::from_fn(n, n, |i, j| a.get(i, j));
+            let eigenvalues = dense.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
+            let negative = eigenvalues.iter().filter(|&&l| l < 0.0).count();
+            // The eigenvalues are bounded away from zero (Gershgorin:
+            // |λ| ≥ 5 − 4.8), so the count is unambiguous.
+            assert!(eigenvalues.iter().all(|l| l.abs() > 0.1));
+            assert!(
+                negative > 0 && negative < n,
+                "n {n}: a definite test matrix"
+            );
+            let f = a.ldlt().unwrap();
+            assert_eq!(f.negative_pivots(), negative, "n {n} bw {bw}");
+            let b: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+            let mut x = b.clone();
+            f.solve_in_place(&mut x);
+            for (p, q) in x.iter().zip(dense_solve_real(&a, &b)) {
+                assert!((p - q).abs() <= 1e-12, "n {n} bw {bw}: {p} vs {q}");
+            }
         }
     }
 }
