@@ -447,7 +447,7 @@ impl<T: Scalar> BandLu<T> {
             let full = n.saturating_sub(kl);
             let mut first = 0;
             if kl == BEAM_HALF_BANDWIDTH {
-                unit_lower_forward::<T, BEAM_HALF_BANDWIDTH>(
+                unit_lower_forward::<T, BEAM_HALF_BANDWIDTH, { BEAM_HALF_BANDWIDTH + 1 }>(
                     b,
                     &ab[kv + 1..],
                     ldab,
@@ -476,7 +476,7 @@ impl<T: Scalar> BandLu<T> {
         let w = self.ku_fill;
         let generic_below = match w {
             BEAM_HALF_BANDWIDTH => {
-                upper_backward::<T, BEAM_HALF_BANDWIDTH>(
+                upper_backward::<T, BEAM_HALF_BANDWIDTH, { BEAM_HALF_BANDWIDTH + 1 }>(
                     b,
                     &ab[kv - w..],
                     ldab,
@@ -487,7 +487,14 @@ impl<T: Scalar> BandLu<T> {
                 w.min(n)
             }
             BEAM_FILLED => {
-                upper_backward::<T, BEAM_FILLED>(b, &ab[kv - w..], ldab, &self.inv_diag, w, n);
+                upper_backward::<T, BEAM_FILLED, { BEAM_FILLED + 1 }>(
+                    b,
+                    &ab[kv - w..],
+                    ldab,
+                    &self.inv_diag,
+                    w,
+                    n,
+                );
                 w.min(n)
             }
             _ => n,
@@ -610,7 +617,13 @@ impl BandLdlt {
             0
         };
         if full > 0 {
-            unit_lower_forward::<f64, BEAM_HALF_BANDWIDTH>(b, &self.l[1..], ld, full, None);
+            unit_lower_forward::<f64, BEAM_HALF_BANDWIDTH, { BEAM_HALF_BANDWIDTH + 1 }>(
+                b,
+                &self.l[1..],
+                ld,
+                full,
+                None,
+            );
         }
         for j in full..n {
             let bj = b[j];
@@ -669,6 +682,16 @@ mod kernels {
             a1: &[Self; N],
             s1: Self,
         );
+        /// The mirror of [`Kernels::sub_scaled_pair`] for a sweep upwards,
+        /// the second column one row higher: y[k] ← y[k] − a0[k − 1] s0
+        /// (1 ≤ k ≤ N), then y[k] ← y[k] − a1[k] s1 (k < N).
+        fn sub_scaled_pair_up<const N: usize, const M: usize>(
+            y: &mut [Self; M],
+            a0: &[Self; N],
+            s0: Self,
+            a1: &[Self; N],
+            s1: Self,
+        );
         /// y ← y r.
         fn scale(y: &mut [Self], r: Self);
     }
@@ -708,6 +731,21 @@ mod kernels {
                 y[k] = (y[k] - a0[k] * s0) - a1[k - 1] * s1;
             }
             y[N] -= a1[N - 1] * s1;
+        }
+        #[inline(always)]
+        fn sub_scaled_pair_up<const N: usize, const M: usize>(
+            y: &mut [f64; M],
+            a0: &[f64; N],
+            s0: f64,
+            a1: &[f64; N],
+            s1: f64,
+        ) {
+            debug_assert_eq!(M, N + 1);
+            y[0] -= a1[0] * s1;
+            for k in 1..N {
+                y[k] = (y[k] - a0[k - 1] * s0) - a1[k] * s1;
+            }
+            y[N] -= a0[N - 1] * s0;
         }
         #[inline(always)]
         fn scale(y: &mut [f64], r: f64) {
@@ -773,6 +811,23 @@ mod kernels {
                 complex_entry(&mut y[k], a1[k - 1], sv1, is1);
             }
             complex_entry(&mut y[N], a1[N - 1], sv1, is1);
+        }
+        #[inline(always)]
+        fn sub_scaled_pair_up<const N: usize, const M: usize>(
+            y: &mut [Complex64; M],
+            a0: &[Complex64; N],
+            s0: Complex64,
+            a1: &[Complex64; N],
+            s1: Complex64,
+        ) {
+            debug_assert_eq!(M, N + 1);
+            let ((sv0, is0), (sv1, is1)) = (lanes(s0), lanes(s1));
+            complex_entry(&mut y[0], a1[0], sv1, is1);
+            for k in 1..N {
+                complex_entry(&mut y[k], a0[k - 1], sv0, is0);
+                complex_entry(&mut y[k], a1[k], sv1, is1);
+            }
+            complex_entry(&mut y[N], a0[N - 1], sv0, is0);
         }
         #[inline(always)]
         fn scale(y: &mut [Complex64], r: Complex64) {
@@ -929,37 +984,84 @@ fn lu_step<T: Scalar, const N: usize>(
 /// by columns, `stride` apart (column t's sub-diagonal entries at
 /// a[t·stride..][..N]), for the columns t < count, with the row
 /// interchanges `ipiv` of an LU (t ↔ ipiv[t] before column t) if given.
+///
+/// Two columns at a time (M = N + 1): b[t + 1] is updated by column t
+/// first (it is column t + 1's factor), then rows t + 1..=t + N + 1 take
+/// both columns in one pass, in column order. The window then moves by
+/// two entries, so that its packed loads read exactly what the previous
+/// pass stored as pairs (moving by one, each load straddled two earlier
+/// stores: the store-to-load forwarding failed on the critical path).
 #[inline(never)]
-fn unit_lower_forward<T: Scalar, const N: usize>(
+fn unit_lower_forward<T: Scalar, const N: usize, const M: usize>(
     b: &mut [T],
     a: &[T],
     stride: usize,
     count: usize,
     ipiv: Option<&[usize]>,
 ) {
-    for t in 0..count {
+    let swap = |b: &mut [T], t: usize| {
         if let Some(&p) = ipiv.and_then(|ip| ip.get(t))
             && p != t
         {
             b.swap(p, t);
         }
-        let bt = b[t];
-        let (Ok(y), Ok(l)) = (
-            <&mut [T; N]>::try_from(&mut b[t + 1..t + 1 + N]),
+    };
+    let mut t = 0;
+    while t + 1 < count {
+        swap(b, t);
+        let s0 = b[t];
+        let (Ok(l0), Ok(l1)) = (
             <&[T; N]>::try_from(&a[t * stride..t * stride + N]),
+            <&[T; N]>::try_from(&a[(t + 1) * stride..(t + 1) * stride + N]),
         ) else {
             return;
         };
-        T::sub_scaled_fixed(y, l, bt);
+        // Column t + 1's interchange acts on rows t + 1 and ipiv[t + 1] ≥
+        // t + 1, after column t's update of those rows: both updates
+        // first, then the interchange, then the factor.
+        if let Some(&p) = ipiv.and_then(|ip| ip.get(t + 1))
+            && p != t + 1
+        {
+            // Rows t + 1 and p both take column t's update before the swap.
+            let Ok(y) = <&mut [T; N]>::try_from(&mut b[t + 1..t + 1 + N]) else {
+                return;
+            };
+            T::sub_scaled_fixed(y, l0, s0);
+            b.swap(p, t + 1);
+            let s1 = b[t + 1];
+            let Ok(y) = <&mut [T; N]>::try_from(&mut b[t + 2..t + 2 + N]) else {
+                return;
+            };
+            T::sub_scaled_fixed(y, l1, s1);
+        } else {
+            let mut s1 = b[t + 1];
+            s1 -= l0[0] * s0;
+            let Ok(y) = <&mut [T; M]>::try_from(&mut b[t + 1..t + 1 + M]) else {
+                return;
+            };
+            T::sub_scaled_pair(y, l0, s0, l1, s1);
+        }
+        t += 2;
+    }
+    if t < count {
+        swap(b, t);
+        let bt = b[t];
+        if let (Ok(y), Ok(l)) = (
+            <&mut [T; N]>::try_from(&mut b[t + 1..t + 1 + N]),
+            <&[T; N]>::try_from(&a[t * stride..t * stride + N]),
+        ) {
+            T::sub_scaled_fixed(y, l, bt);
+        }
     }
 }
 
 /// Back substitution with the columns j = hi − 1 down to lo of an upper
 /// band of N super-diagonals: b[j] ← b[j] / U(j, j) (by its reciprocal),
 /// then b[j − N..j] less U(j − N..j, j) b[j]; column j's entries above the
-/// diagonal at a[j·stride..][..N].
+/// diagonal at a[j·stride..][..N]. Two columns at a time, as
+/// [`unit_lower_forward`] (M = N + 1).
 #[inline(never)]
-fn upper_backward<T: Scalar, const N: usize>(
+fn upper_backward<T: Scalar, const N: usize, const M: usize>(
     b: &mut [T],
     a: &[T],
     stride: usize,
@@ -967,16 +1069,37 @@ fn upper_backward<T: Scalar, const N: usize>(
     lo: usize,
     hi: usize,
 ) {
-    for j in (lo..hi).rev() {
-        b[j] *= inv_diag[j];
-        let bj = b[j];
-        let (Ok(y), Ok(u)) = (
-            <&mut [T; N]>::try_from(&mut b[j - N..j]),
-            <&[T; N]>::try_from(&a[j * stride..j * stride + N]),
+    let mut j = hi;
+    while j >= lo + 2 {
+        let (j0, j1) = (j - 1, j - 2);
+        let (Ok(u0), Ok(u1)) = (
+            <&[T; N]>::try_from(&a[j0 * stride..j0 * stride + N]),
+            <&[T; N]>::try_from(&a[j1 * stride..j1 * stride + N]),
         ) else {
             return;
         };
-        T::sub_scaled_fixed(y, u, bj);
+        let s0 = b[j0] * inv_diag[j0];
+        b[j0] = s0;
+        let mut r1 = b[j1];
+        r1 -= u0[N - 1] * s0;
+        let s1 = r1 * inv_diag[j1];
+        let Ok(y) = <&mut [T; M]>::try_from(&mut b[j1 - N..j1 + 1]) else {
+            return;
+        };
+        T::sub_scaled_pair_up(y, u0, s0, u1, s1);
+        b[j1] = s1;
+        j -= 2;
+    }
+    if j > lo {
+        let j0 = j - 1;
+        b[j0] *= inv_diag[j0];
+        let bj = b[j0];
+        if let (Ok(y), Ok(u)) = (
+            <&mut [T; N]>::try_from(&mut b[j0 - N..j0]),
+            <&[T; N]>::try_from(&a[j0 * stride..j0 * stride + N]),
+        ) {
+            T::sub_scaled_fixed(y, u, bj);
+        }
     }
 }
 
