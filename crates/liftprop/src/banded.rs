@@ -480,7 +480,7 @@ impl<T: Scalar> BandLu<T> {
                     b,
                     &ab[kv - w..],
                     ldab,
-                    &self.inv_diag,
+                    Some(&self.inv_diag),
                     w,
                     n,
                 );
@@ -491,7 +491,7 @@ impl<T: Scalar> BandLu<T> {
                     b,
                     &ab[kv - w..],
                     ldab,
-                    &self.inv_diag,
+                    Some(&self.inv_diag),
                     w,
                     n,
                 );
@@ -530,6 +530,12 @@ pub struct BandLdlt {
     /// Unit lower factor, column-major band: L(i, j) at (i − j) + j (bw + 1).
     l: Vec<f64>,
     d: Vec<f64>,
+    /// For the beam's band, L by rows (the columns of Lᵀ): L(i, k) at
+    /// i bw + k + bw − i for i − bw ≤ k < i, k ≥ 0, so that the back
+    /// substitution with Lᵀ is a column sweep like the LU's (a chain of
+    /// one multiply-add per row) instead of a dot product per row (whose
+    /// sum is on the critical path); empty for other bandwidths.
+    lt: Vec<f64>,
 }
 
 impl BandMatrix<f64> {
@@ -590,7 +596,28 @@ impl BandMatrix<f64> {
                 }
             }
         }
-        Ok(BandLdlt { n, bw, l, d })
+        let mut lt = Vec::new();
+        if bw == BEAM_HALF_BANDWIDTH {
+            const BW: usize = BEAM_HALF_BANDWIDTH;
+            lt = vec![0.0; BW * n];
+            // Row i of L: L(i, i − BW + k) at (i − BW)(BW + 1) + BW + k BW
+            // of the column-major band, k < BW (stride BW).
+            for i in 0..n {
+                let row = &mut lt[i * BW..(i + 1) * BW];
+                if i >= BW {
+                    let base = (i - BW) * ld + BW;
+                    let src = &l[base..=base + (BW - 1) * BW];
+                    for (k, v) in row.iter_mut().enumerate() {
+                        *v = src[k * BW];
+                    }
+                } else {
+                    for (k, v) in row.iter_mut().enumerate().skip(BW - i) {
+                        *v = l[(i + k - BW) * ld + BW - k];
+                    }
+                }
+            }
+        }
+        Ok(BandLdlt { n, bw, l, d, lt })
     }
 }
 
@@ -637,12 +664,30 @@ impl BandLdlt {
         for (bj, dj) in b.iter_mut().zip(&self.d) {
             *bj /= dj;
         }
-        for j in (full..n).rev() {
-            let hi = (j + bw + 1).min(n);
-            b[j] -= dot(&b[j + 1..hi], &self.l[1 + j * ld..(hi - j) + j * ld]);
-        }
-        if full > 0 {
-            unit_upper_dots::<BEAM_HALF_BANDWIDTH>(b, &self.l, full);
+        if bw == BEAM_HALF_BANDWIDTH {
+            // Lᵀ x = y by the columns of Lᵀ (rows of L), i = n − 1 down:
+            // x_i is final, then b[i − bw..i] −= L(i, i − bw..i) x_i.
+            upper_backward::<f64, BEAM_HALF_BANDWIDTH, { BEAM_HALF_BANDWIDTH + 1 }>(
+                b,
+                &self.lt,
+                bw,
+                None,
+                bw.min(n),
+                n,
+            );
+            for i in (1..bw.min(n)).rev() {
+                let xi = b[i];
+                <f64 as kernels::Kernels>::sub_scaled(
+                    &mut b[..i],
+                    &self.lt[i * bw + bw - i..(i + 1) * bw],
+                    xi,
+                );
+            }
+        } else {
+            for j in (0..n).rev() {
+                let hi = (j + bw + 1).min(n);
+                b[j] -= dot(&b[j + 1..hi], &self.l[1 + j * ld..(hi - j) + j * ld]);
+            }
         }
     }
 }
@@ -1058,17 +1103,20 @@ fn unit_lower_forward<T: Scalar, const N: usize, const M: usize>(
 /// Back substitution with the columns j = hi − 1 down to lo of an upper
 /// band of N super-diagonals: b[j] ← b[j] / U(j, j) (by its reciprocal),
 /// then b[j − N..j] less U(j − N..j, j) b[j]; column j's entries above the
-/// diagonal at a[j·stride..][..N]. Two columns at a time, as
-/// [`unit_lower_forward`] (M = N + 1).
+/// diagonal at a[j·stride..][..N]; without `inv_diag` the diagonal is 1
+/// (× 1 is exact). Two columns at a time, as [`unit_lower_forward`]
+/// (M = N + 1).
 #[inline(never)]
 fn upper_backward<T: Scalar, const N: usize, const M: usize>(
     b: &mut [T],
     a: &[T],
     stride: usize,
-    inv_diag: &[T],
+    inv_diag: Option<&[T]>,
     lo: usize,
     hi: usize,
 ) {
+    // A unit diagonal (Lᵀ of an LDLᵀ) has no reciprocals.
+    let inv = |j: usize| inv_diag.map_or(T::ONE, |d| d[j]);
     let mut j = hi;
     while j >= lo + 2 {
         let (j0, j1) = (j - 1, j - 2);
@@ -1078,11 +1126,11 @@ fn upper_backward<T: Scalar, const N: usize, const M: usize>(
         ) else {
             return;
         };
-        let s0 = b[j0] * inv_diag[j0];
+        let s0 = b[j0] * inv(j0);
         b[j0] = s0;
         let mut r1 = b[j1];
         r1 -= u0[N - 1] * s0;
-        let s1 = r1 * inv_diag[j1];
+        let s1 = r1 * inv(j1);
         let Ok(y) = <&mut [T; M]>::try_from(&mut b[j1 - N..j1 + 1]) else {
             return;
         };
@@ -1092,7 +1140,7 @@ fn upper_backward<T: Scalar, const N: usize, const M: usize>(
     }
     if j > lo {
         let j0 = j - 1;
-        b[j0] *= inv_diag[j0];
+        b[j0] *= inv(j0);
         let bj = b[j0];
         if let (Ok(y), Ok(u)) = (
             <&mut [T; N]>::try_from(&mut b[j0 - N..j0]),
@@ -1119,33 +1167,6 @@ fn ldlt_step<const N: usize>(tail: &mut [f64], l: &[f64; N], s: &[f64; N]) {
             *v -= lr * sc;
         }
     }
-}
-
-/// The back substitution with Lᵀ of an LDLᵀ of N sub-diagonals for the
-/// rows j = hi − 1 down to 0: b[j] less the dot of column j of L below the
-/// diagonal (at l[1 + j·(N + 1)..][..N]) with b[j + 1..=j + N].
-#[inline(never)]
-fn unit_upper_dots<const N: usize>(b: &mut [f64], l: &[f64], hi: usize) {
-    let ld = N + 1;
-    for j in (0..hi).rev() {
-        let col = &l[1 + j * ld..1 + j * ld + N];
-        b[j] -= dot_fixed::<N>(&b[j + 1..j + 1 + N], col);
-    }
-}
-
-/// The dot product of slices of length N (callers check the length), with
-/// four accumulators and a fixed length; 0 for other lengths.
-#[inline(always)]
-fn dot_fixed<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
-    let (Ok(a), Ok(b)) = (<&[f64; N]>::try_from(a), <&[f64; N]>::try_from(b)) else {
-        return 0.0;
-    };
-    let mut acc = [0.0; 4];
-    for k in 0..N {
-        acc[k % 4] += a[k] * b[k];
-    }
-    // Lanes as in [`dot`].
-    (acc[0] + acc[2]) + (acc[1] + acc[3])
 }
 
 /// Dot product with four independent accumulators (a single accumulator
