@@ -26,7 +26,7 @@ use crate::aero::{self, Air, SectionFlow};
 use crate::airfoil::AirfoilModel;
 use crate::case::{Case, SteadyInflow};
 use crate::inflow;
-use crate::interp::{Akima, Piece, brent, linear_clamped};
+use crate::interp::{Akima, HermitePoint, brent, linear_clamped};
 
 /// One blade section of the steady solution.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -1075,26 +1075,20 @@ impl LoadDistribution {
             // The four splines share their knots: one search and one cubic
             // Hermite basis for all (the arithmetic of `Akima::eval_in`, bit
             // for bit).
-            let (x, y) = (&self.r, &self.values);
-            let k = match self.splines[0].locate(s) {
-                Piece::Below => return y[0],
-                Piece::Above => return y[y.len() - 1],
-                Piece::Inside(k) => k,
-            };
-            let h = x[k + 1] - x[k];
-            let t = (s - x[k]) / h;
-            let t2 = t * t;
-            let t3 = t2 * t;
-            let c = [
-                2.0 * t3 - 3.0 * t2 + 1.0,
-                t3 - 2.0 * t2 + t,
-                -2.0 * t3 + 3.0 * t2,
-                t3 - t2,
-            ];
-            let (m0, m1) = (&self.slopes[k], &self.slopes[k + 1]);
-            std::array::from_fn(|j| {
-                c[0] * y[k][j] + c[1] * (m0[j] * h) + c[2] * y[k + 1][j] + c[3] * (m1[j] * h)
-            })
+            let y = &self.values;
+            match HermitePoint::at(&self.r, s) {
+                HermitePoint::Below => y[0],
+                HermitePoint::Above => y[y.len() - 1],
+                HermitePoint::Inside { k, h, basis: c } => {
+                    let (m0, m1) = (&self.slopes[k], &self.slopes[k + 1]);
+                    std::array::from_fn(|j| {
+                        c[0] * y[k][j]
+                            + c[1] * (m0[j] * h)
+                            + c[2] * y[k + 1][j]
+                            + c[3] * (m1[j] * h)
+                    })
+                }
+            }
         } else {
             self.values[0]
         }
